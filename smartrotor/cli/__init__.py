@@ -1,0 +1,1 @@
+"""The ``smartrotor`` command line: one module per subcommand, registered in :mod:`.main`."""

@@ -1,0 +1,1 @@
+"""Test records: readers (TDMS, LVM, CSV), campaign schema, calibration, HDF5 store.  Knows nothing of the physics."""

@@ -1,0 +1,1 @@
+"""Structural models: finite-element helpers, the piezo bender, the elastic flap-torsion blade."""
