@@ -1,1 +1,1 @@
-"""Flapped-airfoil aerodynamics: Theodorsen constants and exact loads, indicial (Hariharan-Leishman) model, hover inflow."""
+"""Flapped-airfoil aerodynamics: Theodorsen, indicial (Hariharan-Leishman) model, hover inflow."""

@@ -1,0 +1,107 @@
+# Mach-scaled rotor of Koratkar & Chopra (2000), sec. V and Table 1.
+# Every value: unit, source (paper | assumed | derived | identified) and a note saying where it
+# comes from.  Values marked `assumed` are engineering estimates for a 6-ft Mach-scaled blade;
+# those later tuned to the paper's calibration set are marked `identified` with the item.
+name: mach
+description: >
+  Mach-scaled rotor (R = 3 ft, NACA 0012, 3-in chord, 2050 rpm) with an 8-layer tapered piezo
+  bender, 80-mil linkage arm and a 20 %-chord, 5 %-span flap at 0.75R; F2-6 micro thrust bearing
+  at the flap hinge (Koratkar & Chopra 2000, sec. V, Table 1).
+
+rotor:
+  radius: {value: 3.0, unit: ft, source: paper, note: "R = 3 ft (0.914 m), Table 1"}
+  n_blades: {value: 2, source: paper, note: "two Mach-scaled blades were fabricated and tested, sec. I and V.D"}
+  operating_speed: {value: 2050, unit: rpm, source: paper, note: "operating speed 2050 rpm, Table 1 (tests at 2000 rpm)"}
+  root_cutout: {value: 7.0, unit: in, source: assumed, note: "aluminium root insert and grip inboard of the airfoil section (about 0.19R)"}
+  chord: {value: 3.0, unit: in, source: paper, note: "airfoil chord 3 in (7.62 cm), Table 1"}
+  twist: {value: 0.0, unit: deg, source: paper, note: "blade twist 0 deg, Table 1"}
+
+hub:
+  type: {value: hingeless, source: paper, note: "rigid, nonarticulated vacuum-chamber hub, sec. V.D"}
+  root_offset: {value: 2.0, unit: in, source: assumed, note: "radius of the blade grip on the hub"}
+  root_element_length: {value: 5.0, unit: in, source: assumed, note: "aluminium root insert, sec. V.B; ends at the root cutout"}
+  root_flap_stiffness: {value: 400.0, unit: N*m**2, source: assumed, note: "machined aluminium insert, much stiffer than the blade"}
+  root_mass_per_length: {value: 1.5, unit: kg/m, source: assumed, note: "aluminium insert with bolts"}
+  root_torsion_stiffness: {value: 300.0, unit: N*m**2, source: assumed, note: "machined aluminium insert"}
+  root_polar_inertia: {value: 4.0e-4, unit: kg*m, source: assumed, note: "aluminium insert of airfoil contour"}
+
+blade:
+  mass_per_length: {value: 0.40, unit: kg/m, source: assumed, note: "Mach-scaled blade with graphite spar, tantalum LE weights, foam core, glass skin; spar designed for 16.9 kN (sec. V.B), i.e. about 2.5x the centrifugal force of 0.4 kg/m"}
+  flap_stiffness: {value: 60.0, unit: N*m**2, source: assumed, note: "graphite-epoxy D-spar of a 3-in-chord Mach-scaled blade"}
+  torsion_stiffness: {value: 40.0, unit: N*m**2, source: assumed, note: "two-cell glass/graphite section"}
+  polar_inertia: {value: 9.0e-5, unit: kg*m, source: assumed, note: "m k_m^2 with k_m of 0.2c"}
+  mass_radius_flapwise: {value: 2.0, unit: mm, source: assumed, note: "thin section (12 % thick)"}
+  mass_radius_chordwise: {value: 15.0, unit: mm, source: assumed, note: "about 0.2c, consistent with polar_inertia"}
+  elastic_axis_from_leading_edge: {value: 0.75, unit: in, source: assumed, note: "quarter chord (D-spar)"}
+  cg_aft_of_elastic_axis: {value: 0.0, unit: in, source: assumed, note: "tantalum LE weights mass balance the blade at the quarter chord (sec. V.B)"}
+  ac_aft_of_elastic_axis: {value: 0.0, unit: in, source: assumed, note: "aerodynamic centre at the quarter chord"}
+  actuator_added_mass_fraction: {value: 0.17, unit: "", source: paper, note: "actuator-flap assembly and LE balance weights add 17 % of blade mass, sec. II.A and III.D.2"}
+
+airfoil:
+  name: {value: NACA 0012, source: paper, note: "Table 1"}
+  lift_slope: {value: 5.73, unit: 1/rad, source: assumed, note: "0.9 x 2 pi, incompressible NACA 0012 (compressibility applied by the model)"}
+  profile_drag: {value: 0.01, unit: "", source: assumed, note: "NACA 0012 at Re of about 1e6"}
+
+flap:
+  span: {value: 1.75, unit: in, source: paper, note: "flap span 1.75 in (4.44 cm), Table 1"}
+  chord_ratio: {value: 0.20, unit: "", source: paper, note: "flap chord 0.6 in of 3 in (Table 1); 20 % chord, sec. V.B"}
+  radial_position_fraction: {value: 0.75, unit: "", source: paper, note: "flap at 0.75R, Table 1"}
+  mass: {value: 1.5, unit: g, source: assumed, note: "Rohacell foam core with one 5-mil glass skin (sec. V.B), magnet arm, cusp and 1-mm shaft"}
+  cg_aft_of_hinge: {value: 0.1, unit: in, source: assumed, note: "magnet on the hinge axis and metal shaft pull the c.g. towards the hinge"}
+  inertia_about_hinge: {value: 5.0e-8, unit: kg*m**2, source: derived, note: "M x_cg^2 = 1.0e-8 plus the foam flap's own inertia (0.6-in chord)"}
+  hinge_tube_inner_radius: {value: 0.5, unit: mm, source: paper, note: "flap shaft diameter 1 mm, sec. V.D.2"}
+  hinge_tube_outer_radius: {value: 1.5, unit: mm, source: assumed, note: "outer radius of the rubbing sleeve end face"}
+  bearing_inner_radius: {value: 1.0, unit: mm, source: paper, note: "F2-6 bore 2 mm, sec. V.D.2"}
+  bearing_outer_radius: {value: 3.0, unit: mm, source: paper, note: "F2-6 outside diameter 6 mm, sec. V.D.2"}
+
+bender:
+  free_length: {value: 1.0, unit: in, source: paper, note: "actuator cantilevered length 1 in, sec. V.D"}
+  width_root: {value: 0.75, unit: in, source: assumed, note: "tapered bender (Fig. 19), wider at the clamp"}
+  width_tip: {value: 0.4, unit: in, source: assumed, note: "tapered bender (Fig. 19); conforms to the NACA 0012 mould"}
+  root_aft_of_elastic_axis: {value: 0.55, unit: in, source: assumed, note: "clamp placed so the 1-in bender ends just ahead of the flap hinge at 0.8c"}
+  shim_material: {value: brass, source: paper, note: "brass shim, sec. II"}
+  shim_thickness: {value: 5.0, unit: mil, source: assumed, note: "thin brass shim"}
+  linkage_arm: {value: 80, unit: mil, source: paper, note: "linkage arm 80 mil, sec. V.D"}
+  layers:
+    - {material: {value: pzt5h, source: paper, note: "PZT-5H, sec. V.C"}, thickness: {value: 7.5, unit: mil, source: paper, note: "eight 7.5-mil sheets, sec. V.C"}, side: {value: top, source: paper, note: "sheets 1-4 on one side, sec. V.C / Fig. 22"}, signal: {value: s1, source: paper, note: "S1 drives sheets 1-4, sec. V.C"}, length_fraction: {value: 1.0, unit: "", source: assumed, note: "innermost sheet full length"}}
+    - {material: {value: pzt5h, source: paper, note: "PZT-5H, sec. V.C"}, thickness: {value: 7.5, unit: mil, source: paper, note: "sec. V.C"}, side: {value: top, source: paper, note: "sec. V.C"}, signal: {value: s1, source: paper, note: "sec. V.C"}, length_fraction: {value: 0.9, unit: "", source: assumed, note: "stepped thickness taper (Fig. 19)"}}
+    - {material: {value: pzt5h, source: paper, note: "PZT-5H, sec. V.C"}, thickness: {value: 7.5, unit: mil, source: paper, note: "sec. V.C"}, side: {value: top, source: paper, note: "sec. V.C"}, signal: {value: s1, source: paper, note: "sec. V.C"}, length_fraction: {value: 0.8, unit: "", source: assumed, note: "stepped thickness taper (Fig. 19)"}}
+    - {material: {value: pzt5h, source: paper, note: "PZT-5H, sec. V.C"}, thickness: {value: 7.5, unit: mil, source: paper, note: "sec. V.C"}, side: {value: top, source: paper, note: "sec. V.C"}, signal: {value: s1, source: paper, note: "sec. V.C"}, length_fraction: {value: 0.7, unit: "", source: assumed, note: "stepped thickness taper (Fig. 19)"}}
+    - {material: {value: pzt5h, source: paper, note: "PZT-5H, sec. V.C"}, thickness: {value: 7.5, unit: mil, source: paper, note: "sec. V.C"}, side: {value: bottom, source: paper, note: "sheets 5-8 on the other side, sec. V.C"}, signal: {value: s2, source: paper, note: "S2 drives sheets 5-8, sec. V.C"}, length_fraction: {value: 1.0, unit: "", source: assumed, note: "innermost sheet full length"}}
+    - {material: {value: pzt5h, source: paper, note: "PZT-5H, sec. V.C"}, thickness: {value: 7.5, unit: mil, source: paper, note: "sec. V.C"}, side: {value: bottom, source: paper, note: "sec. V.C"}, signal: {value: s2, source: paper, note: "sec. V.C"}, length_fraction: {value: 0.9, unit: "", source: assumed, note: "stepped thickness taper (Fig. 19)"}}
+    - {material: {value: pzt5h, source: paper, note: "PZT-5H, sec. V.C"}, thickness: {value: 7.5, unit: mil, source: paper, note: "sec. V.C"}, side: {value: bottom, source: paper, note: "sec. V.C"}, signal: {value: s2, source: paper, note: "sec. V.C"}, length_fraction: {value: 0.8, unit: "", source: assumed, note: "stepped thickness taper (Fig. 19)"}}
+    - {material: {value: pzt5h, source: paper, note: "PZT-5H, sec. V.C"}, thickness: {value: 7.5, unit: mil, source: paper, note: "sec. V.C"}, side: {value: bottom, source: paper, note: "sec. V.C"}, signal: {value: s2, source: paper, note: "sec. V.C"}, length_fraction: {value: 0.7, unit: "", source: assumed, note: "stepped thickness taper (Fig. 19)"}}
+
+materials:
+  pzt5h:
+    youngs_modulus: {value: 62, unit: GPa, source: assumed, note: "PZT-5H short-circuit modulus, vendor sheets 61-62 GPa"}
+    density: {value: 7800, unit: kg/m**3, source: assumed, note: "PZT-5H vendor data 7500-7800 kg/m^3"}
+    d31: {value: -274, unit: pm/V, source: assumed, note: "PZT-5H small-signal d31 (vendor sheets -274 to -320 pm/V)"}
+    depoling_field: {value: 18.667, unit: V/mil, source: derived, note: "140 V against the polarization on 7.5-mil sheets (sec. V.C)"}
+  brass:
+    youngs_modulus: {value: 105, unit: GPa, source: assumed, note: "brass 100-110 GPa"}
+    density: {value: 8500, unit: kg/m**3, source: assumed, note: "brass"}
+    d31: {value: 0.0, unit: m/V, source: assumed, note: "passive"}
+    depoling_field: {value: 0.0, unit: V/m, source: assumed, note: "passive"}
+
+drive:
+  rated_voltage_rms: {value: 95, unit: V, source: paper, note: "95 V rms, sec. V.C-D"}
+  ac_bias: {value: 3, unit: "", source: paper, note: "3:1 ac bias (N = 3), sec. V.D.3"}
+
+friction:
+  mu_no_bearing: {value: 0.3, unit: "", source: assumed, note: "dry sliding of the flap sleeve on the blade hinge tube (0.2-0.4); to be identified from the vacuum rpm sweep (C9)"}
+  mu_bearing: {value: 0.05, unit: "", source: paper, note: "ideal F2-6 thrust bearing, sec. V.D.2"}
+  bearing_installed: {value: true, source: paper, note: "F2-6 thrust bearing fitted after the first vacuum tests, sec. V.D.2-3"}
+
+damping:
+  actuator_modal_damping: {value: 0.2, unit: "", source: assumed, note: "measured 0.2 on the Froude bender-flap system (sec. III.B, C6); same pins and linkage"}
+  blade_structural_damping: {value: 0.015, unit: "", source: assumed, note: "composite blade on a hingeless hub, 1-2 %"}
+
+analysis:
+  n_blade_elements: {value: 10, source: assumed, note: "spatial elements along the blade"}
+  n_bender_elements: {value: 8, source: assumed, note: "spatial elements along the bender"}
+  n_flap_modes: {value: 4, source: paper, note: "four flap modes, sec. III.D.3"}
+  n_torsion_modes: {value: 2, source: paper, note: "two torsion modes, sec. III.D.3"}
+  n_actuator_modes: {value: 4, source: paper, note: "four actuator modes, sec. III.D.3"}
+  n_time_elements: {value: 8, source: paper, note: "eight time elements, sec. III.D.3"}
+  time_element_order: {value: 5, source: paper, note: "fifth-order Lagrange polynomials, sec. III.D.3"}
