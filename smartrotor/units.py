@@ -35,13 +35,23 @@ def normalise_unit(unit: str) -> str:
     return _MIL.sub("thou", unit)
 
 
-def parse_unit(unit: str) -> pint.Unit:
-    """Parse a unit string, raising :class:`InputError` with the offending text."""
+def parse_unit(unit: str) -> pint.Quantity:
+    """Parse a unit expression (may carry a factor: ``V/(7.5*mil)``) into a pint quantity.
+
+    Raises
+    ------
+    InputError
+        Naming the offending text if the expression is not a unit.
+    """
+    text = normalise_unit(unit)
     try:
-        return registry().Unit(normalise_unit(unit))
+        parsed = registry().parse_expression(text) if text else registry().Quantity(1.0)
     except (pint.errors.UndefinedUnitError, pint.errors.DefinitionSyntaxError, ValueError,
-            AttributeError, TypeError) as exc:
+            AttributeError, TypeError, SyntaxError) as exc:
         raise InputError(f"unknown unit {unit!r}") from exc
+    if not isinstance(parsed, pint.Quantity):
+        parsed = registry().Quantity(float(parsed))
+    return parsed
 
 
 def to_si(value: float, unit: str, si_unit: str) -> float:
@@ -61,11 +71,10 @@ def to_si(value: float, unit: str, si_unit: str) -> float:
     InputError
         If the unit is unknown or has the wrong dimension.
     """
-    ureg = registry()
     source = parse_unit(unit)
     target = parse_unit(si_unit)
     try:
-        return float(ureg.Quantity(value, source).to(target).magnitude)
+        return float((value * source / target).to("").magnitude)
     except pint.errors.DimensionalityError as exc:
         want = f"{si_unit!r}" if si_unit else "dimensionless"
         raise InputError(

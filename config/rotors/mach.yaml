@@ -77,7 +77,7 @@ materials:
     youngs_modulus: {value: 62, unit: GPa, source: assumed, note: "PZT-5H short-circuit modulus, vendor sheets 61-62 GPa"}
     density: {value: 7800, unit: kg/m**3, source: assumed, note: "PZT-5H vendor data 7500-7800 kg/m^3"}
     d31: {value: -274, unit: pm/V, source: assumed, note: "PZT-5H small-signal d31 (vendor sheets -274 to -320 pm/V)"}
-    depoling_field: {value: 18.667, unit: V/mil, source: derived, note: "140 V against the polarization on 7.5-mil sheets (sec. V.C)"}
+    depoling_field: {value: 140, unit: V/(7.5*mil), source: paper, note: "140 V against the polarization on 7.5-mil sheets (sec. V.C)"}
   brass:
     youngs_modulus: {value: 105, unit: GPa, source: assumed, note: "brass 100-110 GPa"}
     density: {value: 8500, unit: kg/m**3, source: assumed, note: "brass"}

@@ -1,0 +1,51 @@
+"""Unit conversion at the edges (reference: exact definitions of the units, NIST SP 811)."""
+
+import math
+
+import pytest
+
+from smartrotor.errors import InputError
+from smartrotor.units import normalise_unit, parse_quantity, to_si
+
+
+@pytest.mark.parametrize(
+    ("value", "unit", "si", "expected"),
+    [
+        (54, "mil", "m", 54 * 25.4e-6),            # 1 mil = 0.001 in = 25.4 um exactly
+        (3.0, "ft", "m", 0.9144),                  # 1 ft = 0.3048 m exactly
+        (900, "rpm", "rad/s", 900 * 2 * math.pi / 60),
+        (6, "deg", "rad", math.radians(6)),
+        (6, "lbf", "N", 6 * 4.4482216152605),      # 1 lbf = 4.4482216152605 N exactly
+        (3.75, "g", "kg", 3.75e-3),
+        (-274, "pm/V", "m/V", -274e-12),
+        (140 / 7.5, "V/mil", "V/m", 140 / (7.5 * 25.4e-6)),
+        (3, "mbar", "Pa", 300.0),
+        (1.0, "lbf*in**2", "N*m**2", 4.4482216152605 * 0.0254**2),
+        (0.2, "", "", 0.2),
+    ],
+)
+def test_to_si_exact_definitions(value, unit, si, expected):
+    assert to_si(value, unit, si) == pytest.approx(expected, rel=1e-12)
+
+
+def test_mils_is_a_length_not_an_angle():
+    # pint's own "mil" is an angle; the package reads it as a thousandth of an inch
+    assert normalise_unit("mils") == "thou"
+    assert to_si(1, "mils", "m") == pytest.approx(25.4e-6)
+
+
+def test_wrong_dimension_is_named():
+    with pytest.raises(InputError, match="wrong dimension"):
+        to_si(1.0, "kg", "m")
+
+
+def test_unknown_unit_is_named():
+    with pytest.raises(InputError, match="unknown unit 'furlongz'"):
+        to_si(1.0, "furlongz", "m")
+
+
+def test_parse_quantity_with_and_without_unit():
+    assert parse_quantity("54 mil", "m") == pytest.approx(1.3716e-3)
+    assert parse_quantity("0.002", "m") == 0.002
+    with pytest.raises(InputError):
+        parse_quantity("fast", "m")
