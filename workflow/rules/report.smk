@@ -1,0 +1,9 @@
+# The HTML report: reports/index.html (rotor configurations, campaigns, identified parameters).
+
+rule report_index:
+    input:
+        rotors=expand(str(PROCESSED / "rotors" / "{rotor}.json"), rotor=config["rotors"]),
+    output:
+        REPORTS / "index.html",
+    script:
+        "../scripts/make_report.py"
