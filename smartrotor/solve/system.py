@@ -1,0 +1,139 @@
+"""The periodic system both solvers work on.
+
+Second-order structural degrees of freedom ``q`` (n) coupled to first-order states ``x`` (m), e.g.
+the unsteady-aerodynamic states of the flap section:
+
+    M q'' + C q' + K q = f(t) + G x + N(q')
+    x' = A x + Bq q + Bv q' + e(t)
+
+``N(q') = - sum_k s_k h_k sgn(s_k . q')`` is Coulomb friction acting on the coordinates
+``s_k . q`` (the flap angle) with moment magnitude ``h_k`` (paper eq. 27).  ``sgn`` is regularised
+as ``tanh(v / eps_k)``; both solvers use the same regularisation so they solve the same equations.
+The forcing is periodic with period ``T``: in hover and in the vacuum chamber the system is
+time-invariant, so the period is that of the excitation, a whole harmonic of the rotor speed or not.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from smartrotor.errors import InputError
+
+Array = NDArray[np.float64]
+Forcing = Callable[[Array], Array]
+
+
+@dataclass(frozen=True)
+class CoulombFriction:
+    """Coulomb friction ``-h sgn(s . q')`` on one coordinate.
+
+    Attributes
+    ----------
+    selector : ndarray, shape (n,)
+        Row giving the rubbing coordinate (e.g. the flap angle [rad]) from ``q``.
+    magnitude : float
+        Friction force/moment magnitude ``h`` in the units of the generalised force of ``s . q``
+        (e.g. N m for a flap-angle coordinate); generalised force on ``q`` is ``-s h sgn``.
+    """
+
+    selector: Array
+    magnitude: float
+
+
+@dataclass(frozen=True)
+class PeriodicSystem:
+    """Linear periodic system with optional first-order states and Coulomb friction.
+
+    Attributes
+    ----------
+    M, C, K : ndarray, shape (n, n)
+        Mass, damping and stiffness of the second-order DOFs.
+    forcing : callable
+        ``f(t)`` for an array of times (k,) returning (k, n) generalised forces.
+    period : float
+        Period T of the forcing [s].
+    A, Bq, Bv : ndarray, shapes (m, m), (m, n), (m, n)
+        First-order state equations ``x' = A x + Bq q + Bv q' + e(t)``.
+    G : ndarray, shape (n, m)
+        Force of the states on the DOFs.
+    state_forcing : callable, optional
+        ``e(t)``: (k,) -> (k, m).
+    friction : tuple of CoulombFriction
+        Coulomb friction terms.
+    """
+
+    M: Array
+    C: Array
+    K: Array
+    forcing: Forcing
+    period: float
+    A: Array = field(default_factory=lambda: np.zeros((0, 0)))
+    Bq: Array | None = None
+    Bv: Array | None = None
+    G: Array | None = None
+    state_forcing: Forcing | None = None
+    friction: tuple[CoulombFriction, ...] = ()
+
+    def __post_init__(self) -> None:
+        n = self.M.shape[0]
+        m = self.A.shape[0]
+        for name in ("M", "C", "K"):
+            if getattr(self, name).shape != (n, n):
+                raise InputError(f"{name} must be {n}x{n}")
+        if not (np.isfinite(self.period) and self.period > 0):
+            raise InputError(f"period must be > 0, got {self.period}")
+        zeros = {"Bq": (m, n), "Bv": (m, n), "G": (n, m)}
+        for name, shape in zeros.items():
+            value = getattr(self, name)
+            if value is None:
+                object.__setattr__(self, name, np.zeros(shape))
+            elif value.shape != shape:
+                raise InputError(f"{name} must have shape {shape}, got {value.shape}")
+
+    @property
+    def n(self) -> int:
+        """Number of second-order DOFs."""
+        return self.M.shape[0]
+
+    @property
+    def m(self) -> int:
+        """Number of first-order states."""
+        return self.A.shape[0]
+
+    def force(self, t: Array) -> Array:
+        """Generalised forcing at times ``t`` as a (k, n) array."""
+        return np.asarray(self.forcing(np.asarray(t, dtype=float)), dtype=float).reshape(
+            len(t), self.n)
+
+    def state_force(self, t: Array) -> Array:
+        """State forcing at times ``t`` as a (k, m) array."""
+        if self.state_forcing is None:
+            return np.zeros((len(t), self.m))
+        return np.asarray(self.state_forcing(np.asarray(t, dtype=float)),
+                          dtype=float).reshape(len(t), self.m)
+
+
+def friction_force(system: PeriodicSystem, qdot: Array, eps: Array) -> tuple[Array, Array]:
+    """Regularised friction force ``N(q')`` and its Jacobian for states ``qdot`` of shape (k, n).
+
+    Returns
+    -------
+    force : ndarray, shape (k, n)
+    jacobian : ndarray, shape (k, n, n)
+        dN/dq' at each time.
+    """
+    k, n = qdot.shape
+    force = np.zeros((k, n))
+    jac = np.zeros((k, n, n))
+    for fr, e in zip(system.friction, eps, strict=True):
+        s = np.asarray(fr.selector, dtype=float)
+        v = qdot @ s
+        th = np.tanh(v / e)
+        force -= np.outer(th, s) * fr.magnitude
+        dth = (1.0 - th**2) / e
+        jac -= fr.magnitude * dth[:, None, None] * np.outer(s, s)[None, :, :]
+    return force, jac
