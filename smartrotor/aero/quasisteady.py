@@ -30,7 +30,12 @@ import numpy as np
 from smartrotor.aero.theodorsen import flap_constants, hinge_position
 from smartrotor.errors import InputError
 
-__all__ = ["MOTIONS", "QuasiSteadyDerivatives", "quasisteady_derivatives", "dimensional_derivatives"]
+__all__ = [
+    "MOTIONS",
+    "QuasiSteadyDerivatives",
+    "quasisteady_derivatives",
+    "dimensional_derivatives",
+]
 
 #: Names of the dimensionless motion variables (columns of the derivative matrix).
 MOTIONS = ("alpha", "hdot/V", "alphadot*b/V", "hddot*b/V^2", "alphaddot*b^2/V^2")
@@ -112,7 +117,7 @@ def quasisteady_derivatives(
 def dimensional_derivatives(
     derivs: QuasiSteadyDerivatives, density: float, velocity: float, chord: float
 ) -> np.ndarray:
-    """Derivatives of (lift [N/m], moment [N m/m], hinge [N m/m]) w.r.t. physical motions.
+    """Convert to derivatives of lift [N/m], moment, hinge [N m/m] w.r.t. physical motions.
 
     Parameters
     ----------
