@@ -87,7 +87,7 @@ class TimeMesh:
         return self.period / self.n_elements
 
     def node_times(self) -> Array:
-        """Times of the global nodes in [0, T)."""
+        """Return the times of the global nodes in [0, T)."""
         return np.arange(self.n_nodes) * self.h / self.order
 
     def connectivity(self) -> Array:
@@ -96,7 +96,7 @@ class TimeMesh:
         return e % self.n_nodes
 
     def quadrature(self) -> tuple[Array, Array, Array, Array]:
-        """Gauss times (n_el, n_g), weights [s], basis L and dL/dt [1/s] of the reference element."""
+        """Return Gauss times (n_el, n_g), weights [s], basis L and dL/dt [1/s]."""
         xi, w, L, dL = _reference_element(self.order, self.n_gauss)
         t = (np.arange(self.n_elements)[:, None] + xi[None, :]) * self.h
         return t, w * self.h, L, dL / self.h
@@ -222,10 +222,10 @@ def _load_vector(system: PeriodicSystem, mesh: TimeMesh) -> Array:
     t, w, L, _ = mesh.quadrature()
     conn = mesh.connectivity()
     f = system.force(t.ravel()).reshape(mesh.n_elements, -1, n)
-    e = system.state_force(t.ravel()).reshape(mesh.n_elements, -1, m)
     b = np.zeros((mesh.n_nodes, n + m))
     np.add.at(b, (conn, slice(0, n)), np.einsum("g,ga,egn->ean", w, L, f))
     if m:
+        e = system.state_force(t.ravel()).reshape(mesh.n_elements, -1, m)
         np.add.at(b, (conn, slice(n, n + m)), np.einsum("g,ga,egm->eam", w, L, e))
     return b.ravel()
 
@@ -334,7 +334,7 @@ def solve_fet(system: PeriodicSystem, n_elements: int = 8, order: int = 5,
 
 
 def _equivalent_damping(system: PeriodicSystem, omega: float, amp: Array) -> Array:
-    """Describing function of Coulomb friction: ``h sgn(v) ~ 4h/(pi omega A) v``."""
+    """Return the describing-function damping of Coulomb friction, ``4h/(pi omega A)``."""
     extra = np.zeros((system.n, system.n))
     for fr, a in zip(system.friction, amp, strict=True):
         s = np.asarray(fr.selector, dtype=float)
@@ -368,3 +368,47 @@ def _solution(mesh: TimeMesh, y: Array, n: int, m: int, converged: bool, iterati
     yy = y.reshape(mesh.n_nodes, n + m)
     return PeriodicSolution(mesh, yy[:, :n].copy(), yy[:, n:].copy(), converged, iterations,
                             residual, np.zeros(0) if eps is None else np.asarray(eps))
+
+
+def solve_periodic(system: PeriodicSystem, n_elements: int = 8, order: int = 5,
+                   refine_tol: float = 1e-3, max_elements: int = 128,
+                   **kwargs) -> PeriodicSolution:
+    """FET solution with time-mesh refinement where Coulomb friction needs it.
+
+    A linear system is solved once on the requested mesh (8 fifth-order elements resolve smooth
+    periodic responses to ~1e-6).  With friction the response has stick-slip corners that a
+    coarse time mesh cannot follow; the number of elements is doubled until the first harmonic of
+    every rubbing coordinate changes by less than ``refine_tol`` (relative), up to
+    ``max_elements``.  ``converged`` is False if that accuracy was not reached.
+
+    Parameters
+    ----------
+    system : PeriodicSystem
+    n_elements, order : int
+        Starting mesh (paper: 8 elements of 5th order).
+    refine_tol : float
+        Relative change of the rubbing coordinates' first harmonic accepted as converged.
+    max_elements : int
+        Upper limit of the refinement.
+    **kwargs
+        Passed to :func:`solve_fet`.
+    """
+    sol = solve_fet(system, n_elements, order, **kwargs)
+    if not system.friction:
+        return sol
+    sel = np.array([np.asarray(fr.selector, dtype=float) for fr in system.friction])
+    ne = n_elements
+    while ne * 2 <= max_elements:
+        ne *= 2
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            finer = solve_fet(system, ne, order, **kwargs)
+        a0 = sel @ sol.harmonic("q", 1)
+        a1 = sel @ finer.harmonic("q", 1)
+        change = float(np.max(np.abs(a1 - a0) / np.maximum(np.abs(a1), 1e-300)))
+        sol = finer
+        if change < refine_tol and finer.converged:
+            return sol
+    warnings.warn(f"FET time mesh not converged at {ne} elements", RuntimeWarning, stacklevel=2)
+    return PeriodicSolution(sol.mesh, sol.q, sol.x, False, sol.iterations, sol.residual,
+                            sol.friction_eps)
