@@ -162,3 +162,82 @@ def assemble_beam(nodes: Array, stiffness: Profile, mass: Profile,
         k_glob[idx, idx] += ke
         m_glob[idx, idx] += me
     return k_glob, m_glob
+
+
+# --------------------------------------------------------------------------------------------
+# Torsion (quadratic Lagrange) and flap-torsion coupling blocks of the blade's 7-DOF element
+# --------------------------------------------------------------------------------------------
+
+def torsion_element(x1: float, x2: float, stiffness: Profile, inertia: Profile,
+                    spring: Profile | None = None, npts: int = 6) -> tuple[Array, Array]:
+    """Stiffness and mass matrices of a quadratic torsion element (twist nodes at 0, 1/2, 1).
+
+    Strain energy ``1/2 int GJ phi'^2 + k phi^2 dx`` and kinetic energy
+    ``1/2 int I phidot^2 dx``.
+
+    Parameters
+    ----------
+    x1, x2 : float
+        Element end coordinates [m].
+    stiffness : callable
+        Torsion stiffness GJ(x) [N m^2].
+    inertia : callable
+        Polar mass moment of inertia per length I(x) [kg m].
+    spring : callable, optional
+        Distributed torsional spring k(x) [N m/m per rad] (e.g. the propeller moment
+        ``m Omega^2 (k_m2^2 - k_m1^2)``).
+    npts : int
+        Gauss points.
+
+    Returns
+    -------
+    K, M : ndarray, shape (3, 3)
+        For ``[phi1, phi_mid, phi2]``.
+    """
+    le = x2 - x1
+    xi, w = gauss_points(npts)
+    x = x1 + xi * le
+    n, dn = lagrange_quadratic(xi, le)
+    wt = w * le
+    k = np.einsum("q,qi,qj->ij", wt * stiffness(x), dn, dn)
+    if spring is not None:
+        k = k + np.einsum("q,qi,qj->ij", wt * spring(x), n, n)
+    m = np.einsum("q,qi,qj->ij", wt * inertia(x), n, n)
+    return k, m
+
+
+def bending_torsion_coupling(x1: float, x2: float, coefficient: Profile, derivative: int = 0,
+                             npts: int = 6) -> Array:
+    """Coupling block ``int c(x) d^k N_w/dx^k (x)^T N_phi(x) dx`` of the 7-DOF element.
+
+    Parameters
+    ----------
+    x1, x2 : float
+        Element end coordinates [m].
+    coefficient : callable
+        c(x), e.g. ``-m x_I`` (inertial coupling, k = 0) or ``-m Omega^2 x x_I``
+        (centrifugal coupling, k = 1).
+    derivative : {0, 1, 2}
+        Order k of the derivative of the Hermite functions.
+    npts : int
+        Gauss points.
+
+    Returns
+    -------
+    ndarray, shape (4, 3)
+        Rows ``[w1, w1', w2, w2']``, columns ``[phi1, phi_mid, phi2]``.
+    """
+    le = x2 - x1
+    xi, w = gauss_points(npts)
+    x = x1 + xi * le
+    hw = hermite(xi, le)[derivative]
+    n, _ = lagrange_quadratic(xi, le)
+    return np.einsum("q,qi,qj->ij", w * le * coefficient(x), hw, n)
+
+
+def lagrange_load(x1: float, x2: float, load: Profile, npts: int = 6) -> Array:
+    """Consistent nodal load of a distributed torque t(x) [N m/m] on a quadratic twist element."""
+    le = x2 - x1
+    xi, w = gauss_points(npts)
+    n, _ = lagrange_quadratic(xi, le)
+    return np.einsum("q,qi->i", w * le * load(x1 + xi * le), n)
