@@ -19,22 +19,22 @@ hub:
   type: {value: bearingless, source: paper, note: "flexbeam + cuff bearingless hub after the NASA/Boeing ITR design, sec. IV.A"}
   root_offset: {value: 2.0, unit: in, source: assumed, note: "radius of the flexbeam clamp on the hub plate"}
   root_element_length: {value: 5.0, unit: in, source: assumed, note: "flexbeam-cuff span modelled as one element (sec. IV.A); ends at the root cutout"}
-  root_flap_stiffness: {value: 12.0, unit: N*m**2, source: assumed, note: "averaged flexbeam flap stiffness (measured in Ref. 11, value not given in the paper); soft flexbeam, of order of the blade EI"}
+  root_flap_stiffness: {value: 2.0, unit: N*m**2, source: assumed, note: "averaged flexbeam flap stiffness (measured in Ref. 11, value not given in the paper); a glass-epoxy strip 1 in x 0.1 in has EI = 1.4 N m^2 (soft flexbeam = virtual flap hinge, gives 1st flap 1.08/rev)"}
   root_mass_per_length: {value: 0.6, unit: kg/m, source: assumed, note: "flexbeam + cuff + fittings, about 2.5x the blade mass per length"}
   root_torsion_stiffness: {value: 40.0, unit: N*m**2, source: assumed, note: "torsionally stiff cuff (sec. IV.A: flexbeam torsion stiffness negligible against the cuff)"}
   root_polar_inertia: {value: 1.5e-4, unit: kg*m, source: assumed, note: "pitch inertia per length of the cuff (tube of about 20-mm radius)"}
 
 blade:
-  mass_per_length: {value: 0.22, unit: kg/m, source: assumed, note: "Froude-scaled blade of 3-in chord (balsa/foam core, glass skin, LE weights): 0.15-0.3 kg/m"}
-  flap_stiffness: {value: 15.0, unit: N*m**2, source: assumed, note: "glass-epoxy spar of a Froude model blade; sets 2nd flap near 3/rev (C5)"}
-  torsion_stiffness: {value: 3.0, unit: N*m**2, source: assumed, note: "soft Froude-scaled torsion; sets 1st torsion near 5.4/rev (C4)"}
-  polar_inertia: {value: 5.0e-5, unit: kg*m, source: assumed, note: "m k_m^2 with k_m of about 0.2c"}
+  mass_per_length: {value: 0.25, unit: kg/m, source: assumed, note: "Froude-scaled blade of 3-in chord (balsa/foam core, glass skin, LE weights): 0.15-0.3 kg/m"}
+  flap_stiffness: {value: 10.0, unit: N*m**2, source: identified, note: "C5 (2nd flap near 3/rev at 900 rpm): gives 3.21/rev; glass-epoxy spar of a Froude model blade, EI of order 10 N m^2 (2nd flap is CF-dominated: EI 6-20 spans 3.1-3.5/rev)"}
+  torsion_stiffness: {value: 3.25, unit: N*m**2, source: identified, note: "C4 (1st torsion 5.4/rev at 900 rpm): gives 5.41/rev with the polar inertia and propeller moment below; a few N m^2, typical of a torsionally soft Froude-scaled blade"}
+  polar_inertia: {value: 5.7e-5, unit: kg*m, source: derived, note: "m (k_m1^2 + k_m2^2) with the mass radii below (about the elastic axis)"}
   mass_radius_flapwise: {value: 2.0, unit: mm, source: assumed, note: "thin section (12 % thick): mass concentrated near the chord line"}
   mass_radius_chordwise: {value: 15.0, unit: mm, source: assumed, note: "about 0.2c, consistent with polar_inertia"}
   elastic_axis_from_leading_edge: {value: 0.75, unit: in, source: assumed, note: "quarter chord, the usual design point of a mass-balanced blade"}
   cg_aft_of_elastic_axis: {value: 0.0, unit: in, source: assumed, note: "blade mass balanced at the quarter chord with LE weights"}
   ac_aft_of_elastic_axis: {value: 0.0, unit: in, source: assumed, note: "aerodynamic centre at the quarter chord (thin-airfoil theory), on the elastic axis"}
-  actuator_added_mass_fraction: {value: 0.15, unit: "", source: assumed, note: "actuator, flap and balance weights; the paper gives 17 % for the Mach blade (sec. II.A), the lighter Froude installation taken slightly less"}
+  actuator_added_mass_fraction: {value: 0.17, unit: "", source: paper, note: "actuation system and LE balance weights about 17 % of blade mass, sec. III.D.2 (the analysis used for the Froude results of sec. IV); spread over the element spanning the flap"}
 
 airfoil:
   name: {value: NACA 0012, source: assumed, note: "symmetric section of the Maryland model blades (Table 1 for the Mach blade)"}

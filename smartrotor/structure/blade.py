@@ -48,6 +48,7 @@ from smartrotor.structure.fem import (
     bending_element,
     bending_torsion_coupling,
     hermite,
+    lagrange_load,
     lagrange_quadratic,
     torsion_element,
 )
@@ -659,3 +660,40 @@ def fan_diagram(source: Rotor | BladeSections, omega: Sequence[float] | Array,
         flap[i] = modes.frequencies[modes.of_kind("flap")]
         tors[i] = modes.frequencies[modes.of_kind("torsion")]
     return FanDiagram(speeds, flap, tors)
+
+
+def propeller_moment_load(model: BladeModel, pitch: Array | float, npts: int = 6) -> Array:
+    """Steady torque of the propeller (tennis-racket) moment on a blade pitched by ``pitch``.
+
+    The centrifugal field twists a section pitched by ``theta`` towards flat pitch with
+    ``-Omega^2 m (k_m2^2 - k_m1^2) sin(theta) cos(theta)`` per unit length; its linear
+    (``phi``) part is already the propeller stiffness in :attr:`BladeModel.K`.
+
+    Parameters
+    ----------
+    model : BladeModel
+        Assembled model.
+    pitch : float or callable
+        Rigid pitch angle theta(r) [rad] (collective plus built-in twist), a constant or a
+        vectorised function of radius [m].
+    npts : int
+        Gauss points per element.
+
+    Returns
+    -------
+    ndarray
+        Load vector on the free DOFs [N m].
+    """
+    pitch_fn = pitch if callable(pitch) else (lambda x, v=float(pitch): v + 0 * x)
+    f = np.zeros(model.n_global)
+    nodes, prop = model.nodes, model.sections.propeller_inertia
+    om2 = model.omega**2
+    for e in range(len(nodes) - 1):
+        _, ip = element_dofs(e)
+
+        def torque(x: Array, p: float = prop[e]) -> Array:
+            th = pitch_fn(x)
+            return -om2 * p * np.sin(th) * np.cos(th)
+
+        f[ip] += lagrange_load(nodes[e], nodes[e + 1], torque, npts)
+    return model.restrict(f)
