@@ -1,0 +1,57 @@
+"""``smartrotor modes``: rotating natural frequencies of the blade (flap and torsion).
+
+The result is assembled from small per-component functions so further keys (the actuator
+frequencies ``actuator_hz`` once the bender model lands) are one more entry in ``run``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+from typing import Any
+
+from smartrotor.cli._common import add_json_flag, finite_float
+from smartrotor.config import Rotor, load_rotor
+from smartrotor.errors import InputError
+from smartrotor.structure.blade import blade_model, blade_modes
+
+
+def register(subparsers: Any) -> argparse.ArgumentParser:
+    """Add the ``modes`` subcommand."""
+    parser = subparsers.add_parser("modes", help="rotating natural frequencies of the blade")
+    parser.add_argument("--rotor", required=True, help="froude | mach | path to a rotor YAML file")
+    parser.add_argument("--rpm", required=True, type=finite_float, help="rotor speed [rpm], >= 0")
+    parser.add_argument("--elements", type=int, default=None,
+                        help="blade elements (default: analysis.n_blade_elements)")
+    add_json_flag(parser)
+    return parser
+
+
+def rpm_to_omega(rpm: float) -> float:
+    """Rotor speed in rad/s from rpm, rejecting negative speeds."""
+    if not (math.isfinite(rpm) and rpm >= 0):
+        raise InputError(f"--rpm must be >= 0 (got {rpm:g})")
+    return rpm * 2.0 * math.pi / 60.0
+
+
+def blade_frequencies(rotor: Rotor, omega: float, n_elements: int | None = None
+                      ) -> dict[str, Any]:
+    """Blade flap and torsion frequencies in per-rev (None at 0 rpm) and Hz, lowest first."""
+    modes = blade_modes(blade_model(rotor, omega, n_elements), rotor.analysis.n_flap_modes,
+                        rotor.analysis.n_torsion_modes)
+    flap, tors = modes.of_kind("flap"), modes.of_kind("torsion")
+    return {
+        "blade_flap_per_rev": modes.per_rev[flap],
+        "blade_torsion_per_rev": modes.per_rev[tors],
+        "blade_flap_hz": modes.hz[flap],
+        "blade_torsion_hz": modes.hz[tors],
+    }
+
+
+def run(args: argparse.Namespace) -> dict[str, Any]:
+    """Compute the blade modes of a rotor at one speed."""
+    omega = rpm_to_omega(args.rpm)
+    rotor = load_rotor(args.rotor)
+    result: dict[str, Any] = {"rotor": rotor.name, "rpm": args.rpm}
+    result.update(blade_frequencies(rotor, omega, args.elements))
+    return result
