@@ -45,12 +45,10 @@ from smartrotor.config import Rotor
 from smartrotor.errors import InputError
 from smartrotor.structure.fem import (
     Array,
-    bending_element,
-    bending_torsion_coupling,
+    gauss_points,
     hermite,
     lagrange_load,
     lagrange_quadratic,
-    torsion_element,
 )
 
 #: kinetic-energy fraction in twist above which a mode is called a torsion mode
@@ -392,33 +390,39 @@ def assemble_blade(sections: BladeSections, omega: float, damping_ratio: float =
     mtot = sections.total_mass_per_length
     tension = centrifugal_tension(nodes, mtot, omega)
     om2 = omega**2
+    gx, gw = gauss_points(npts)
+    x1, le = nodes[:-1], np.diff(nodes)
+    x = x1[:, None] + gx[None, :] * le[:, None]                    # (ne, q)
+    wt = gw[None, :] * le[:, None]
+    tens = tension[1:, None] + 0.5 * om2 * mtot[:, None] * (nodes[1:, None] ** 2 - x**2)
+    hw = [hermite(gx, float(h)) for h in le]
+    n_w = np.stack([h[0] for h in hw])                              # (ne, q, 4)
+    d_w = np.stack([h[1] for h in hw])
+    d2_w = np.stack([h[2] for h in hw])
+    lq = [lagrange_quadratic(gx, float(h)) for h in le]
+    n_p = np.stack([h[0] for h in lq])                              # (ne, q, 3)
+    d_p = np.stack([h[1] for h in lq])
+    xi_cg = sections.cg_aft_of_elastic_axis * sections.mass_per_length / mtot
+    # element blocks (paper eq. 28): bending, torsion, flap-torsion coupling
+    kww = (np.einsum("eq,eqi,eqj->eij", wt * sections.flap_stiffness[:, None], d2_w, d2_w)
+           + np.einsum("eq,eqi,eqj->eij", wt * tens, d_w, d_w))
+    mww = np.einsum("eq,eqi,eqj->eij", wt * mtot[:, None], n_w, n_w)
+    kpp = (np.einsum("eq,eqi,eqj->eij", wt * sections.torsion_stiffness[:, None], d_p, d_p)
+           + np.einsum("eq,eqi,eqj->eij", wt * om2 * sections.propeller_inertia[:, None],
+                       n_p, n_p))
+    mpp = np.einsum("eq,eqi,eqj->eij", wt * sections.polar_inertia[:, None], n_p, n_p)
+    mwp = np.einsum("eq,eqi,eqj->eij", wt * (-mtot * xi_cg)[:, None], n_w, n_p)
+    kwp = np.einsum("eq,eqi,eqj->eij", wt * (-om2 * mtot * xi_cg)[:, None] * x, d_w, n_p)
     for e in range(ne):
-        x1, x2 = nodes[e], nodes[e + 1]
-        me, ei, gj = mtot[e], sections.flap_stiffness[e], sections.torsion_stiffness[e]
-        ith, prop = sections.polar_inertia[e], sections.propeller_inertia[e]
-        xi_cg = sections.cg_aft_of_elastic_axis[e] * sections.mass_per_length[e] / me
-        t_out = tension[e + 1]
-
-        def tens(x: Array, me: float = me, x2: float = x2, t_out: float = t_out) -> Array:
-            return t_out + 0.5 * om2 * me * (x2**2 - x**2)
-
-        kw, mw = bending_element(x1, x2, lambda x, v=ei: v + 0 * x,
-                                 lambda x, v=me: v + 0 * x, tens, npts)
-        kp, mp = torsion_element(x1, x2, lambda x, v=gj: v + 0 * x,
-                                 lambda x, v=ith: v + 0 * x,
-                                 lambda x, v=om2 * prop: v + 0 * x, npts)
         iw, ip = element_dofs(e)
-        k_glob[np.ix_(iw, iw)] += kw
-        m_glob[np.ix_(iw, iw)] += mw
-        k_glob[np.ix_(ip, ip)] += kp
-        m_glob[np.ix_(ip, ip)] += mp
-        if xi_cg != 0.0:
-            mc = bending_torsion_coupling(x1, x2, lambda x, v=-me * xi_cg: v + 0 * x, 0, npts)
-            kc = bending_torsion_coupling(x1, x2, lambda x, v=-om2 * me * xi_cg: v * x, 1, npts)
-            m_glob[np.ix_(iw, ip)] += mc
-            m_glob[np.ix_(ip, iw)] += mc.T
-            k_glob[np.ix_(iw, ip)] += kc
-            k_glob[np.ix_(ip, iw)] += kc.T
+        k_glob[np.ix_(iw, iw)] += kww[e]
+        m_glob[np.ix_(iw, iw)] += mww[e]
+        k_glob[np.ix_(ip, ip)] += kpp[e]
+        m_glob[np.ix_(ip, ip)] += mpp[e]
+        m_glob[np.ix_(iw, ip)] += mwp[e]
+        m_glob[np.ix_(ip, iw)] += mwp[e].T
+        k_glob[np.ix_(iw, ip)] += kwp[e]
+        k_glob[np.ix_(ip, iw)] += kwp[e].T
     free = np.arange(3, n_global)
     return BladeModel(sections=sections, omega=float(omega),
                       K=k_glob[np.ix_(free, free)], M=m_glob[np.ix_(free, free)],
@@ -542,8 +546,8 @@ def _torsion_fraction(model: BladeModel, shapes: Array) -> Array:
     is_phi = np.isin(model.free % 4, (2, 3))
     m_phi = np.where(np.outer(is_phi, is_phi), model.M, 0.0)
     m_w = np.where(np.outer(~is_phi, ~is_phi), model.M, 0.0)
-    e_phi = np.einsum("im,ij,jm->m", shapes, m_phi, shapes)
-    e_w = np.einsum("im,ij,jm->m", shapes, m_w, shapes)
+    e_phi = np.sum(shapes * (m_phi @ shapes), axis=0)
+    e_w = np.sum(shapes * (m_w @ shapes), axis=0)
     return e_phi / (e_phi + e_w)
 
 
@@ -565,7 +569,7 @@ def blade_modes(model: BladeModel, n_flap: int | None = None,
     BladeModes
         The kept modes sorted by frequency.
     """
-    evals, vecs = scipy.linalg.eigh(model.K, model.M)
+    evals, vecs = scipy.linalg.eigh(model.K, model.M, driver="gvd", check_finite=False)
     freqs = np.sqrt(np.clip(evals, 0.0, None))
     frac = _torsion_fraction(model, vecs)
     kinds = np.where(frac > TORSION_ENERGY_THRESHOLD, "torsion", "flap")

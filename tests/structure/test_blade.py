@@ -209,3 +209,38 @@ def test_bad_input_is_rejected():
         interpolation(assemble_blade(sections, 0.0), 1.5)
     with pytest.raises(InputError, match="n_elements"):
         blade_model(load_rotor("froude"), 10.0, n_elements=2)
+
+
+def test_vectorised_assembly_matches_the_fem_element_builders():
+    """One element assembled by blade.py against fem.bending_element/torsion_element/coupling."""
+    from smartrotor.structure.fem import (
+        bending_element,
+        bending_torsion_coupling,
+        torsion_element,
+    )
+
+    m, ei, gj, ith, km1, km2, xi_cg, omega = 0.3, 15.0, 3.0, 8e-5, 0.002, 0.016, 0.004, 90.0
+    r0, length = 0.1, 0.5
+    model = assemble_blade(uniform_sections(length, 1, m, ei, gj, ith, km1, km2, xi_cg,
+                                            root_offset=r0), omega)
+    x2 = r0 + length
+
+    def const(v):
+        return lambda x: v + 0 * x
+
+    kw, mw = bending_element(r0, x2, const(ei), const(m),
+                             lambda x: 0.5 * omega**2 * m * (x2**2 - x**2))
+    kp, mp = torsion_element(r0, x2, const(gj), const(ith),
+                             const(omega**2 * m * (km2**2 - km1**2)))
+    mc = bending_torsion_coupling(r0, x2, const(-m * xi_cg), 0)
+    kc = bending_torsion_coupling(r0, x2, lambda x: -omega**2 * m * xi_cg * x, 1)
+    k_full = np.zeros((7, 7))
+    m_full = np.zeros((7, 7))
+    iw, ip = [0, 1, 4, 5], [2, 3, 6]                    # element_dofs(0)
+    for big, bb, pp, cc in ((k_full, kw, kp, kc), (m_full, mw, mp, mc)):
+        big[np.ix_(iw, iw)] = bb
+        big[np.ix_(ip, ip)] = pp
+        big[np.ix_(iw, ip)] = cc
+        big[np.ix_(ip, iw)] = cc.T
+    np.testing.assert_allclose(model.K, k_full[3:, 3:], rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(model.M, m_full[3:, 3:], rtol=1e-12, atol=1e-15)
