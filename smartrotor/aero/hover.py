@@ -23,7 +23,7 @@ assumption" (Koratkar & Chopra 2000, sec. III.C).  Here:
   quarter chord (Theodorsen's non-circulatory moment, apparent-mass terms dropped).
 - **Compressibility** -- optional Prandtl-Glauert factor on the lift slope, ``a / sqrt(1 - M^2)``
   with ``M = Omega x / a_sound``; off by default (incompressible quasi-steady theory, as for the
-  low-speed Froude rotor; the Mach rotor at 2050 rpm has M_tip = 0.58, i.e. +23 % lift slope).
+  low-speed Froude rotor; the Mach rotor at 2050 rpm has M_tip = 0.58, i.e. +22 % tip lift slope).
 
 The perturbation loads are element-integrated matrices consistent with the 7-DOF blade element,
 defined so that the aerodynamic generalised force is ``f - A_K u - A_C u'``; the blade equations
