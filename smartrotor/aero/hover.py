@@ -301,9 +301,64 @@ class AeroMatrices:
     A_C: Array
 
 
+@dataclass(frozen=True)
+class SectionLift:
+    """Perturbation lift per length at the blade's quadrature points, linear in the DOFs.
+
+    ``l(r_q) = lift_u[q] @ u + lift_udot[q] @ u'`` [N/m], acting at the aerodynamic centre; the
+    quasi-steady pitch-damping moment about the elastic axis is ``moment_udot[q] @ u'`` [N m/m].
+
+    Attributes
+    ----------
+    radii, weights : ndarray, shape (q,)
+        Quadrature radii [m] and weights [m] over the lifting blade.
+    lift_u, lift_udot, moment_udot : ndarray, shape (q, n)
+        Rows on the free DOFs.
+    w_rows, phi_rows : ndarray, shape (q, n)
+        Interpolation of w and phi at the points.
+    ac_aft_of_elastic_axis : float
+        x_A [m] (the lift's arm: virtual displacement ``w - x_A phi``).
+    """
+
+    radii: Array
+    weights: Array
+    lift_u: Array
+    lift_udot: Array
+    moment_udot: Array
+    w_rows: Array
+    phi_rows: Array
+    ac_aft_of_elastic_axis: float
+
+
+def section_lift(model: BladeModel, aero: HoverAero, atmosphere: Atmosphere | None = None,
+                 compressible: bool = False, npts: int = 6) -> SectionLift:
+    """Quasi-steady perturbation section loads of the elastic blade in hover (linear inflow).
+
+    ``l = 1/2 rho c a [U^2 phi + U (-w' + d_34 phi')]`` with ``U = Omega r`` and the three-quarter
+    chord point ``d_34`` aft of the elastic axis; the pitch-rate damping moment about the quarter
+    chord ``-pi rho b^3 U phi'``.  The inflow is frozen at trim (its perturbation is neglected).
+    """
+    _check_speed(model.omega)
+    atm = sea_level() if atmosphere is None else atmosphere
+    p = _aero_points(model, aero, npts)
+    u = model.omega * p.x
+    a = lift_slope(aero, model.omega, p.x, atm, compressible)
+    q = 0.5 * atm.density * aero.chord * a            # L' = q (U^2 alpha)
+    d34 = aero.three_quarter_chord_aft_of_elastic_axis
+    b = 0.5 * aero.chord
+    lift_u = (q * u**2)[:, None] * p.nphi
+    lift_udot = (q * u)[:, None] * (-p.nw + d34 * p.nphi)
+    moment_udot = -(math.pi * atm.density * b**3 * u)[:, None] * p.nphi
+    return SectionLift(p.x, p.wt, lift_u, lift_udot, moment_udot, p.nw, p.nphi,
+                       aero.ac_aft_of_elastic_axis)
+
+
 def aero_matrices(model: BladeModel, aero: HoverAero, atmosphere: Atmosphere | None = None,
                   compressible: bool = False, npts: int = 6) -> AeroMatrices:
     """Quasi-steady hover aerodynamic stiffness and damping matrices (see module notes).
+
+    The virtual work of the loads of :func:`section_lift`: the lift acts at the aerodynamic
+    centre (rows ``w - x_A phi``), the pitch damping on ``phi``.
 
     Parameters
     ----------
@@ -322,21 +377,11 @@ def aero_matrices(model: BladeModel, aero: HoverAero, atmosphere: Atmosphere | N
     -------
     AeroMatrices
     """
-    _check_speed(model.omega)
-    atm = sea_level() if atmosphere is None else atmosphere
-    p = _aero_points(model, aero, npts)
-    u = model.omega * p.x
-    a = lift_slope(aero, model.omega, p.x, atm, compressible)
-    q = 0.5 * atm.density * aero.chord * a            # L' = q (U^2 alpha)
-    xa, d34 = aero.ac_aft_of_elastic_axis, aero.three_quarter_chord_aft_of_elastic_axis
-    b = 0.5 * aero.chord
-    gen = p.nw - xa * p.nphi                          # virtual-work rows of the lift at the a.c.
-    # lift from twist: L' = q U^2 phi
-    a_k = -np.einsum("q,qi,qj->ij", p.wt * q * u**2, gen, p.nphi)
-    # lift from plunge and pitch rate: L' = q U (-wdot + d34 phidot)
-    a_c = -np.einsum("q,qi,qj->ij", p.wt * q * u, gen, -p.nw + d34 * p.nphi)
-    # quasi-steady pitch damping about the quarter chord: M' = -pi rho b^3 U phidot
-    a_c += np.einsum("q,qi,qj->ij", p.wt * math.pi * atm.density * b**3 * u, p.nphi, p.nphi)
+    sl = section_lift(model, aero, atmosphere, compressible, npts)
+    gen = sl.w_rows - sl.ac_aft_of_elastic_axis * sl.phi_rows
+    a_k = -np.einsum("q,qi,qj->ij", sl.weights, gen, sl.lift_u)
+    a_c = -np.einsum("q,qi,qj->ij", sl.weights, gen, sl.lift_udot)
+    a_c -= np.einsum("q,qi,qj->ij", sl.weights, sl.phi_rows, sl.moment_udot)
     return AeroMatrices(a_k, a_c)
 
 

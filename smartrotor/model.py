@@ -1,0 +1,259 @@
+"""The one entry point of the physics: ``predict(rotor, ...) -> Prediction``.
+
+A prediction assembles the coupled actuator-flap-rotor system for one test point
+(:mod:`smartrotor.coupled`), solves its periodic response by finite elements in time
+(:mod:`smartrotor.solve.fet`; or the time-marching reference), and recovers the flap deflection,
+the blade tip twist and the root loads by force summation (:mod:`smartrotor.hubloads`).
+
+Conventions: amplitudes are of the first harmonic of the excitation period (for a pure sine
+drive the half peak-to-peak); phases are of that harmonic relative to the drive signal
+``S = sqrt(2) V_rms sin(2 pi f t)``, positive when the response leads the drive, in (-180, 180].
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from collections.abc import Iterable, Mapping
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+import numpy as np
+
+from smartrotor.aero.hover import hover_aero, steady_hover
+from smartrotor.config import Rotor, load_rotor
+from smartrotor.coupled import Condition, CoupledModel, assemble, effective_rotor
+from smartrotor.errors import InputError
+from smartrotor.hubloads import load_rows
+from smartrotor.solve.fet import solve_periodic
+from smartrotor.solve.marching import solve_marching
+from smartrotor.structure.blade import interpolation
+
+SOLVERS = ("fet", "time-marching")
+
+
+@dataclass(frozen=True)
+class Prediction:
+    """Result of one prediction (attributes named as the JSON keys of ``smartrotor predict``)."""
+
+    flap_amplitude_deg: float
+    flap_phase_deg: float
+    flap_half_peak_to_peak_deg: float
+    steady_thrust_per_blade_N: float
+    root_vertical_shear_amplitude_N: float
+    root_vertical_shear_phase_deg: float
+    root_flap_moment_amplitude_Nm: float
+    root_torque_amplitude_Nm: float
+    thrust_amplitude_N: float
+    tip_twist_amplitude_deg: float
+    tip_twist_phase_deg: float
+    friction_moment_Nm: float
+    excitation_hz: float
+    rpm: float
+    environment: str
+    converged: bool
+    solver: str
+    time_elements: int
+    newton_iterations: int
+    actuator_hz: list[float] = field(default_factory=list)
+    blade_per_rev: list[float] = field(default_factory=list)
+    parameters: dict[str, Any] = field(default_factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain mapping (JSON-ready)."""
+        return asdict(self)
+
+
+def _phase_deg(c: complex, ref: complex) -> float:
+    ang = math.degrees(np.angle(c) - np.angle(ref))
+    return float((ang + 180.0) % 360.0 - 180.0) if ang != 180.0 else 180.0
+
+
+def condition_from_args(rotor: Rotor, rpm: float, excitation_hz: float | None = None,
+                        harmonic: float | None = None, voltage_rms: float | None = None,
+                        ac_bias: float | None = None, collective_deg: float = 0.0,
+                        environment: str = "hover", pressure_mbar: float | None = None,
+                        bearing: bool | None = None, coupling: str = "full",
+                        flap_loads: str = "full") -> Condition:
+    """Build a :class:`~smartrotor.coupled.Condition` from user units (rpm, deg, mbar)."""
+    if not (isinstance(rpm, (int, float)) and math.isfinite(rpm) and rpm >= 0):
+        raise InputError(f"rpm must be >= 0 (got {rpm!r})")
+    if (excitation_hz is None) == (harmonic is None):
+        raise InputError("give exactly one of excitation_hz and harmonic")
+    if harmonic is not None:
+        if not (math.isfinite(harmonic) and harmonic > 0):
+            raise InputError(f"harmonic must be > 0 (got {harmonic!r})")
+        if rpm <= 0:
+            raise InputError("a harmonic of the rotor speed needs rpm > 0; give excitation_hz")
+        excitation_hz = harmonic * rpm / 60.0
+    v = rotor.drive.rated_voltage_rms if voltage_rms is None else voltage_rms
+    n = rotor.drive.ac_bias if ac_bias is None else ac_bias
+    pressure = None if pressure_mbar is None else 100.0 * pressure_mbar
+    return Condition(omega=rpm * 2 * math.pi / 60.0, excitation_hz=float(excitation_hz),
+                     voltage_rms=float(v), ac_bias=float(n),
+                     collective=math.radians(collective_deg), environment=environment,
+                     pressure=pressure, bearing=bearing, coupling=coupling,
+                     flap_loads=flap_loads)
+
+
+def solve_model(model: CoupledModel, solver: str = "fet"):
+    """Periodic solution of an assembled model with the chosen solver."""
+    if solver == "fet":
+        an = model.rotor.analysis
+        return solve_periodic(model.system, an.n_time_elements, an.time_element_order)
+    if solver == "time-marching":
+        fet = solve_periodic(model.system) if model.system.friction else None
+        eps = fet.friction_eps if fet is not None else None
+        return solve_marching(model.system, friction_eps=eps)
+    raise InputError(f"solver must be one of {', '.join(SOLVERS)} (got {solver!r})")
+
+
+def predict(rotor: Rotor | str, rpm: float, excitation_hz: float | None = None,
+            harmonic: float | None = None, voltage_rms: float | None = None,
+            ac_bias: float | None = None, collective_deg: float = 0.0,
+            environment: str = "hover", bearing: bool | None = None, mu: float | None = None,
+            zeta: float | None = None, linkage_mil: float | None = None,
+            coupling: str = "full", flap_loads: str = "full", mass_balanced: bool = False,
+            solver: str = "fet", pressure_mbar: float | None = None) -> Prediction:
+    """Predict the coupled response at one test point.
+
+    Parameters
+    ----------
+    rotor : Rotor or str
+        Configuration or bundled name (``froude``, ``mach``) or YAML path.
+    rpm : float
+        Rotor speed [rpm] (>= 0).
+    excitation_hz : float, optional
+        Drive frequency [Hz]; or give ``harmonic``.
+    harmonic : float, optional
+        Drive frequency as a multiple of the rotor speed [per rev].
+    voltage_rms : float, optional
+        Rms of the drive sine [V] (default: the configuration's rated voltage).
+    ac_bias : float, optional
+        Ac-bias amplification N (default: the configuration's; 1 = pure sine).
+    collective_deg : float
+        Collective pitch [deg].
+    environment : {"hover", "vacuum"}
+    bearing : bool, optional
+        Thrust bearing fitted (default: the configuration's).
+    mu, zeta : float, optional
+        Override the hinge friction coefficient and the actuator modal damping ratio.
+    linkage_mil : float, optional
+        Override the linkage arm [mil].
+    coupling : {"full", "none", "aero", "inertial"}
+        Blade-motion coupling on the actuator (paper Figs. 7, 8).
+    flap_loads : {"full", "lift", "moment"}
+        Flap loads on the blade (paper Fig. 11).
+    mass_balanced : bool
+        Flap c.g. on the hinge (paper Fig. 8).
+    solver : {"fet", "time-marching"}
+    pressure_mbar : float, optional
+        Vacuum-chamber pressure [mbar] (default 3).
+
+    Returns
+    -------
+    Prediction
+        ``converged`` False (with a ``RuntimeWarning``) if the solution did not converge.
+    """
+    base = load_rotor(rotor)
+    linkage = None if linkage_mil is None else linkage_mil * 25.4e-6
+    rot = effective_rotor(base, mu=mu, zeta=zeta, linkage_arm=linkage,
+                          mass_balanced=mass_balanced)
+    cond = condition_from_args(rot, rpm, excitation_hz, harmonic, voltage_rms, ac_bias,
+                               collective_deg, environment, pressure_mbar, bearing, coupling,
+                               flap_loads)
+    if solver not in SOLVERS:
+        raise InputError(f"solver must be one of {', '.join(SOLVERS)} (got {solver!r})")
+    model = assemble(rot, cond)
+    sol = solve_model(model, solver)
+    return _prediction(model, sol, solver)
+
+
+def _prediction(model: CoupledModel, sol, solver: str) -> Prediction:
+    rot, cond = model.rotor, model.condition
+    omega_exc = 2 * math.pi * cond.excitation_hz
+    q1 = sol.harmonic("q", 1)
+    x1 = sol.harmonic("x", 1) if model.system.m else np.zeros(0)
+    delta1 = model.delta_row @ q1
+    drive_ref = -1j  # S = A sin(wt) = Re(-i A e^{iwt})
+
+    trim = None
+    thrust = 0.0
+    trim_ok = True
+    if cond.omega > 0 and model.atmosphere.density > 0:
+        trim = steady_hover(model.blade, hover_aero(rot), cond.collective, model.atmosphere)
+        thrust = trim.thrust_per_blade
+        trim_ok = trim.converged
+    rows = load_rows(model, trim)
+    loads = rows.harmonic(q1, x1, omega_exc)
+    tip = interpolation(model.blade, rot.rotor.radius).phi @ model.blade_shapes
+    twist1 = tip @ q1[model.n_actuator:]
+
+    if hasattr(sol, "evaluate"):
+        t = np.linspace(0.0, model.system.period, 721)
+        q_t, _ = sol.evaluate(t)
+    else:
+        q_t = sol.q
+    delta_t = q_t @ model.delta_row
+    converged = bool(sol.converged and trim_ok)
+    if not converged:
+        warnings.warn("prediction did not converge; see Prediction.converged", RuntimeWarning,
+                      stacklevel=3)
+    mesh = getattr(sol, "mesh", None)
+    return Prediction(
+        flap_amplitude_deg=math.degrees(abs(delta1)),
+        flap_phase_deg=_phase_deg(delta1, drive_ref),
+        flap_half_peak_to_peak_deg=math.degrees(0.5 * (delta_t.max() - delta_t.min())),
+        steady_thrust_per_blade_N=float(thrust),
+        root_vertical_shear_amplitude_N=float(abs(loads[0])),
+        root_vertical_shear_phase_deg=_phase_deg(loads[0], drive_ref),
+        root_flap_moment_amplitude_Nm=float(abs(loads[1])),
+        root_torque_amplitude_Nm=float(abs(loads[2])),
+        thrust_amplitude_N=float(rot.rotor.n_blades * abs(loads[0])),
+        tip_twist_amplitude_deg=math.degrees(abs(twist1)),
+        tip_twist_phase_deg=_phase_deg(twist1, drive_ref) if abs(twist1) > 0 else 0.0,
+        friction_moment_Nm=model.friction_magnitude,
+        excitation_hz=cond.excitation_hz,
+        rpm=cond.omega * 60 / (2 * math.pi),
+        environment=cond.environment,
+        converged=converged,
+        solver=solver,
+        time_elements=mesh.n_elements if mesh is not None else 0,
+        newton_iterations=getattr(sol, "iterations", 0),
+        actuator_hz=[float(v) for v in model.actuator_hz],
+        blade_per_rev=[float(v) for v in model.blade_per_rev],
+        parameters=_parameters(rot, cond),
+    )
+
+
+def _parameters(rot: Rotor, cond: Condition) -> dict[str, Any]:
+    bearing = rot.friction.bearing_installed if cond.bearing is None else cond.bearing
+    return {
+        "rotor": rot.name,
+        "voltage_rms_V": cond.voltage_rms,
+        "ac_bias": cond.ac_bias,
+        "collective_deg": math.degrees(cond.collective),
+        "bearing": bool(bearing),
+        "mu": rot.friction.mu_bearing if bearing else rot.friction.mu_no_bearing,
+        "zeta": rot.damping.actuator_modal_damping,
+        "linkage_mil": rot.bender.linkage_arm / 25.4e-6,
+        "coupling": cond.coupling,
+        "flap_loads": cond.flap_loads,
+        "mass_balanced": rot.flap.cg_aft_of_hinge == 0.0,
+    }
+
+
+def predict_sweep(rotor: Rotor | str, points: Iterable[Mapping[str, Any]],
+                  **common: Any) -> list[Prediction]:
+    """Predict many test points (the configuration is loaded once).
+
+    Parameters
+    ----------
+    rotor : Rotor or str
+    points : iterable of mapping
+        Keyword arguments of :func:`predict` per point (e.g. ``{"rpm": 900, "harmonic": 3}``).
+    **common
+        Keyword arguments shared by all points.
+    """
+    base = load_rotor(rotor)
+    return [predict(base, **{**common, **dict(p)}) for p in points]
