@@ -53,8 +53,10 @@ class LoadRows:
 
 
 def _inertia_rows(model: CoupledModel, npts: int = 6) -> tuple[Array, Array, Array]:
-    """Rows of ``int m (w - x_I phi) dr``, ``int (r - r0) m (w - x_I phi) dr`` and
-    ``int m r w dr`` on the blade's free DOFs (all elements, root included)."""
+    """Return rows of the blade's inertia integrals on its free DOFs (root element included).
+
+    ``int m (w - x_I phi) dr``, ``int (r - r0) m (w - x_I phi) dr`` and ``int m r w dr``.
+    """
     blade = model.blade
     sec = blade.sections
     nodes = sec.nodes
