@@ -1,0 +1,614 @@
+"""Damping and frequency of a single mode from a free decay (ring-down) record.
+
+Methods (see ``docs/measurement.md`` for the derivations and the verification):
+
+- :func:`moving_block` — the moving-block method (Hammond & Doggett 1975; Bousman & Winkler 1981):
+  exact-frequency block transforms, log-magnitude slope, block length and fit window chosen
+  automatically, the fit ending before the noise floor, the 2ω ripple removed by a model.
+- :func:`matrix_pencil` — an independent cross-check (Hua & Sarkar 1990), a pole pair + DC.
+- :func:`coulomb_envelope_fit` — viscous + Coulomb decay of the peak envelope,
+  ``A(t) = (A₀ + b/s) e^{−st} − b/s``, ``s = ζω_n``, ``b = 2F_cω_n/(πk)`` (averaging of
+  ``dA/dt = −ζω_n A − b``), which separates ζ from a friction moment.
+- :func:`ringdown` — the whole analysis of one record: free-decay window, the three fits and a
+  parametric-bootstrap uncertainty of the moving-block ζ.
+
+Uncertainty is never taken from the regression standard error of the moving-block line (the
+overlapping blocks are correlated); see :func:`zeta_scatter` for repeated records.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from smartrotor.errors import InputError
+
+#: a block is used while its transform exceeds this multiple of the transform of noise alone
+SNR_END = 10.0
+
+
+def noise_level(y: np.ndarray) -> float:
+    """Standard deviation of white measurement noise in ``y`` [channel unit].
+
+    The smaller of two estimates: the scatter of the last 10 % of the record about its mean, and
+    the median absolute second difference (1.4826·MAD/√6), which ignores a slowly varying signal.
+    """
+    y = np.asarray(y, dtype=float)
+    tail = y[-max(8, y.size // 10):]
+    d2 = np.diff(y, 2)
+    est_d2 = 1.4826 * np.median(np.abs(d2 - np.median(d2))) / np.sqrt(6.0)
+    return float(max(min(np.std(tail), est_d2), np.finfo(float).tiny))
+
+
+def _moving_max(x: np.ndarray, width: int) -> np.ndarray:
+    width = max(1, min(int(width), x.size))
+    view = np.lib.stride_tricks.sliding_window_view(x, width)
+    out = np.empty_like(x)
+    out[: view.shape[0]] = view.max(axis=1)
+    out[view.shape[0]:] = out[view.shape[0] - 1]
+    return out
+
+
+@dataclass(frozen=True)
+class DecayWindow:
+    """Free-decay part of a record.
+
+    Attributes
+    ----------
+    start : int
+        First sample of the free decay.
+    stop : int
+        One past the last sample above the noise floor (envelope > 6 σ_noise).
+    offset : float
+        Steady value the decay tends to [channel unit].
+    noise : float
+        Noise standard deviation [channel unit].
+    frequency_hz : float
+        Coarse frequency of the decay [Hz].
+    """
+
+    start: int
+    stop: int
+    offset: float
+    noise: float
+    frequency_hz: float
+
+
+def free_decay_window(
+    y: np.ndarray, sample_rate_hz: float, drive: np.ndarray | None = None
+) -> DecayWindow:
+    """Find the free decay: after the drive is cut, until the envelope reaches the noise floor.
+
+    With a drive channel the decay starts at the envelope maximum after the last drive sample
+    above 20 % of its peak; without one, at the last time the envelope (moving maximum over a
+    period) is at 90 % of its maximum.
+
+    Raises
+    ------
+    InputError
+        If no decay above the noise floor is found.
+    """
+    from smartrotor.signal.harmonics import dominant_frequency
+
+    y = np.asarray(y, dtype=float)
+    if y.size < 16 or not np.all(np.isfinite(y)):
+        raise InputError("ring-down needs at least 16 finite samples")
+    offset = float(np.median(y[-max(8, y.size // 10):]))
+    noise = noise_level(y)
+    cut = 0
+    if drive is not None:
+        d = np.abs(np.asarray(drive, dtype=float) - np.median(drive))
+        if np.all(np.isfinite(d)) and d.max() > 0:
+            on = np.flatnonzero(d > 0.2 * d.max())
+            cut = int(on[-1]) + 1 if on.size else 0
+    seg = y[cut:] - offset
+    if seg.size < 16:
+        raise InputError("the drive is never cut: no free decay in the record")
+    f0 = dominant_frequency(seg, sample_rate_hz, hann=False)
+    period = max(2, int(round(sample_rate_hz / f0)))
+    env = _moving_max(np.abs(seg), period)
+    if drive is not None and cut > 0:
+        start = cut + int(np.argmax(env[: max(1, 2 * period)]))
+    else:
+        start = cut + int(np.flatnonzero(env >= 0.9 * env.max())[-1])
+    env_after = env[start - cut:]
+    below = np.flatnonzero(env_after < 6.0 * noise)
+    stop = start + (int(below[0]) + period if below.size else env_after.size)
+    stop = min(stop, y.size)
+    if stop - start < 2 * period:
+        raise InputError("free decay shorter than two periods above the noise floor")
+    return DecayWindow(start, stop, offset, noise, f0)
+
+
+def zero_crossing_frequency(
+    y: np.ndarray, sample_rate_hz: float, offset: float = 0.0, frequency_hz: float | None = None
+) -> float:
+    """Damped frequency [Hz] from the zero crossings of ``y − offset``.
+
+    The zeros of ``A e^{−σt} cos(ω_d t + φ)`` are spaced exactly π/ω_d whatever the decay, so a
+    line through crossing time against crossing number gives ω_d.  Crossings closer together
+    than 0.3 of a half period of ``frequency_hz`` (noise near a zero) are merged into one;
+    up- and down-crossings are fitted separately and averaged, which cancels to first order the
+    shift an offset error gives.
+    """
+    x = np.asarray(y, dtype=float) - offset
+    s = np.signbit(x)
+    idx = np.flatnonzero(s[1:] != s[:-1])
+    if idx.size < 3:
+        raise InputError("fewer than three zero crossings in the decay")
+    frac = x[idx] / (x[idx] - x[idx + 1])
+    tc = (idx + frac) / sample_rate_hz
+    if frequency_hz:
+        gap = 0.3 * 0.5 / frequency_hz
+        groups = np.concatenate([[0], np.cumsum(np.diff(tc) > gap)])
+        tc = np.array([np.median(tc[groups == g]) for g in range(groups[-1] + 1)])
+        ups = []
+        for g in range(groups[-1] + 1):
+            members = idx[groups == g]
+            ups.append(bool(x[members[0]] < 0 and x[members[-1] + 1] >= 0))
+        up = np.asarray(ups)
+    else:
+        up = ~s[idx + 1]
+    freqs = []
+    for sel in (up, ~up):
+        if sel.sum() >= 2:
+            times = tc[sel]
+            k = np.arange(times.size)
+            freqs.append(1.0 / np.polyfit(k, times, 1)[0])
+    if not freqs:
+        raise InputError("too few zero crossings in the decay")
+    return float(np.mean(freqs))
+
+
+@dataclass(frozen=True)
+class MovingBlockResult:
+    """Result of the moving-block analysis.
+
+    Attributes
+    ----------
+    zeta : float
+        Damping ratio ζ = σ/√(σ² + ω_d²).
+    sigma : float
+        Decay rate σ [1/s].
+    frequency_hz : float
+        Damped frequency, the analysis frequency [Hz].
+    block_length_s : float
+        Block length [s] (a whole number of periods).
+    block_periods : int
+        Periods per block.
+    fit_start_s, fit_end_s : float
+        First and last block start of the fit, from the record start [s].
+    n_blocks : int
+        Block positions fitted.
+    """
+
+    zeta: float
+    sigma: float
+    frequency_hz: float
+    block_length_s: float
+    block_periods: int
+    fit_start_s: float
+    fit_end_s: float
+    n_blocks: int
+
+
+def _block_transform(x: np.ndarray, omega_dt: float, nb: int) -> np.ndarray:
+    """|Σ_{k=j}^{j+nb−1} x_k e^{−iωk Δt}| for every block start j (running sums)."""
+    phasor = np.exp(-1j * omega_dt * np.arange(x.size))
+    csum = np.concatenate([[0.0], np.cumsum(x * phasor)])
+    return np.abs(csum[nb:] - csum[:-nb])
+
+
+def moving_block(
+    y: np.ndarray,
+    sample_rate_hz: float,
+    frequency_hz: float,
+    noise: float,
+    block_periods: int | None = None,
+    t_offset_s: float = 0.0,
+    ripple_iterations: int = 3,
+) -> MovingBlockResult:
+    """Moving-block damping estimate on a free decay that starts at the first sample.
+
+    For blocks of ``N_b`` samples (a whole number of periods of the analysis frequency, which
+    rejects a constant offset) the exact-frequency transform ``|F_j|`` is computed at every
+    start j; ``ln|F_j| = −σ t_j + const + ripple``.  Blocks are used while ``|F_j|`` exceeds
+    ``SNR_END`` times the transform of noise alone (``noise·√N_b``), so the fit ends before the
+    noise floor.  Block length, unless given: a third of the usable decay, in whole periods, at
+    least one period.  The ripple at 2ω (size ≈ ζ, reference page §9) is computed for the
+    current estimate by applying the same transform to the fitted damped cosine and subtracted
+    before refitting (``ripple_iterations`` times) — this keeps the estimate unbiased at ζ = 0.2
+    where only a few ripple periods fit in the window.
+
+    Parameters
+    ----------
+    y : numpy.ndarray
+        Decay samples, offset removed [channel unit].
+    sample_rate_hz : float
+        Sample rate [Hz].
+    frequency_hz : float
+        Analysis frequency = damped frequency [Hz].
+    noise : float
+        Noise standard deviation [channel unit].
+    block_periods : int, optional
+        Periods per block (automatic if omitted).
+    t_offset_s : float
+        Time of the first sample from the record start, for reporting the window [s].
+    ripple_iterations : int
+        Ripple-correction passes (0: the classical fit).
+
+    Raises
+    ------
+    InputError
+        If fewer than two block positions lie above the noise floor.
+    """
+    y = np.asarray(y, dtype=float)
+    dt = 1.0 / sample_rate_hz
+    omega = 2.0 * np.pi * frequency_hz
+    period_n = sample_rate_hz / frequency_hz
+    if period_n < 2.5:
+        raise InputError(f"frequency {frequency_hz:.4g} Hz too close to Nyquist for moving-block")
+    # usable length: blocks of one period above the noise floor
+    one = _block_transform(y, omega * dt, int(round(period_n)))
+    ok = one > SNR_END * noise * np.sqrt(period_n)
+    usable = int(np.argmin(ok)) if not ok.all() else one.size
+    usable_periods = (usable + period_n) / period_n
+    if block_periods is None:
+        block_periods = max(1, int(round(usable_periods / 3.0)))
+    nb = max(2, int(round(block_periods * period_n)))
+    mag = _block_transform(y, omega * dt, nb)
+    above = mag > SNR_END * noise * np.sqrt(nb)
+    n_fit = int(np.argmin(above)) if not above.all() else mag.size
+    if n_fit < 2:
+        raise InputError("no block of the moving-block analysis lies above the noise floor")
+    j = np.arange(n_fit)
+    t = j * dt
+    logm = np.log(mag[:n_fit])
+    slope = np.polyfit(t, logm, 1)[0]
+    sigma = -slope
+    ts = np.arange(y.size) * dt
+    for _ in range(ripple_iterations):
+        env = np.exp(-sigma * ts)
+        basis = np.column_stack([env * np.cos(omega * ts), env * np.sin(omega * ts)])
+        coef, *_ = np.linalg.lstsq(basis[: n_fit + nb], y[: n_fit + nb], rcond=None)
+        model = basis @ coef
+        mlog = np.log(_block_transform(model, omega * dt, nb)[:n_fit])
+        ripple = mlog + sigma * t
+        slope = np.polyfit(t, logm - (ripple - ripple.mean()), 1)[0]
+        sigma = -slope
+    zeta = sigma / np.hypot(sigma, omega)
+    return MovingBlockResult(
+        zeta=float(zeta),
+        sigma=float(sigma),
+        frequency_hz=float(frequency_hz),
+        block_length_s=nb * dt,
+        block_periods=int(block_periods),
+        fit_start_s=float(t_offset_s),
+        fit_end_s=float(t_offset_s + t[-1]),
+        n_blocks=int(n_fit),
+    )
+
+
+@dataclass(frozen=True)
+class PencilResult:
+    """Result of the matrix-pencil fit.
+
+    Attributes
+    ----------
+    zeta : float
+        Damping ratio.
+    frequency_hz : float
+        Damped frequency [Hz].
+    sigma : float
+        Decay rate [1/s].
+    """
+
+    zeta: float
+    frequency_hz: float
+    sigma: float
+
+
+def matrix_pencil(
+    y: np.ndarray,
+    sample_rate_hz: float,
+    frequency_hz: float | None = None,
+    order: int = 3,
+    samples_per_period: int = 20,
+    max_samples: int = 800,
+) -> PencilResult:
+    """Matrix-pencil estimate of one damped mode (Hua & Sarkar 1990).
+
+    The decay is decimated to about ``samples_per_period`` samples per period (at most
+    ``max_samples``), arranged in a Hankel matrix with pencil parameter L = N/3, reduced by SVD to
+    ``order`` poles (a conjugate pair plus a pole at DC for an offset) and the poles found as the
+    eigenvalues of ``V₁⁺V₂``.  The pair nearest ``frequency_hz`` (or the largest-residue pair) is
+    the mode.
+
+    Raises
+    ------
+    InputError
+        If no oscillatory pole is found.
+    """
+    y = np.asarray(y, dtype=float)
+    step = 1
+    if frequency_hz:
+        step = max(1, int(sample_rate_hz / (samples_per_period * frequency_hz)))
+    while y.size // step > max_samples:
+        step += 1
+    x = y[::step]
+    dt = step / sample_rate_hz
+    n = x.size
+    L = max(order + 1, n // 3)
+    if n - L < order + 1:
+        raise InputError("decay too short for the matrix pencil")
+    hankel = np.lib.stride_tricks.sliding_window_view(x, L + 1)  # (n-L, L+1)
+    _, _, vh = np.linalg.svd(hankel, full_matrices=False)
+    v = vh[:order].T  # (L+1, order)
+    z = np.linalg.eigvals(np.linalg.pinv(v[:-1]) @ v[1:])
+    s = np.log(z.astype(complex)) / dt
+    osc = s[s.imag > 1e-9]
+    if osc.size == 0:
+        raise InputError("matrix pencil found no oscillatory pole")
+    if frequency_hz:
+        pole = osc[np.argmin(np.abs(osc.imag - 2 * np.pi * frequency_hz))]
+    else:
+        pole = osc[np.argmax(np.abs(z[s.imag > 1e-9]))]
+    sigma, omega_d = -pole.real, pole.imag
+    return PencilResult(
+        zeta=float(sigma / np.hypot(sigma, omega_d)),
+        frequency_hz=float(omega_d / (2 * np.pi)),
+        sigma=float(sigma),
+    )
+
+
+@dataclass(frozen=True)
+class CoulombFit:
+    """Viscous + Coulomb envelope fit of a free decay.
+
+    Attributes
+    ----------
+    zeta : float
+        Viscous damping ratio ζ.
+    friction_rate : float
+        ``b`` = 2F_cω_n/(πk), the linear envelope decay rate due to friction [channel unit/s].
+    friction_amplitude : float
+        ``F_c/k`` = πb/(2ω_n), the friction moment over the stiffness [channel unit] (the
+        half-width of the dead band; peaks fall by 2F_c/k per half cycle under friction alone).
+    frequency_hz : float
+        Damped frequency from the half-cycle spacing [Hz].
+    amplitude0 : float
+        Fitted envelope at the first peak [channel unit].
+    offset : float
+        Fitted equilibrium [channel unit].
+    n_peaks : int
+        Half-cycle peaks used.
+    """
+
+    zeta: float
+    friction_rate: float
+    friction_amplitude: float
+    frequency_hz: float
+    amplitude0: float
+    offset: float
+    n_peaks: int
+
+
+def half_cycle_peaks(
+    y: np.ndarray, sample_rate_hz: float, offset: float, min_amplitude: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Signed extrema between successive crossings of ``offset`` (parabolic refinement).
+
+    Returns
+    -------
+    times : numpy.ndarray
+        Peak times from the first sample [s].
+    values : numpy.ndarray
+        Peak values [channel unit]; stops at the first peak below ``min_amplitude``.
+    """
+    x = np.asarray(y, dtype=float) - offset
+    s = np.signbit(x)
+    cross = np.flatnonzero(s[1:] != s[:-1]) + 1
+    bounds = np.concatenate([[0], cross, [x.size]])
+    times, values = [], []
+    for a, b in zip(bounds[:-1], bounds[1:], strict=True):
+        if b - a < 5:
+            continue
+        seg = np.abs(x[a:b])
+        if seg.max() < min_amplitude:
+            break
+        k = int(np.argmax(seg)) + a
+        # least-squares parabola over ±0.1 period: averages the noise that a bare maximum
+        # would pick up (a bias of ~1.5σ, large late in the decay)
+        h = max(1, int(round(0.2 * (b - a))))
+        lo, hi = max(0, k - h), min(x.size, k + h + 1)
+        kk = np.arange(lo, hi) - k
+        c2, c1, c0 = np.polyfit(kk, x[lo:hi], 2)
+        frac = -c1 / (2 * c2) if c2 != 0 else 0.0
+        if abs(frac) > h:
+            frac = 0.0
+        val = c0 + c1 * frac + c2 * frac * frac
+        times.append((k + frac) / sample_rate_hz)
+        values.append(val + offset)
+    return np.asarray(times), np.asarray(values)
+
+
+def coulomb_envelope_fit(
+    y: np.ndarray, sample_rate_hz: float, noise: float, offset_guess: float = 0.0
+) -> CoulombFit:
+    """Fit ``A(t) = (A₀ + b/s)e^{−st} − b/s`` to the half-cycle peaks of a free decay.
+
+    The signed peaks ``p_k = c + (−1)^k A(t_k)`` are fitted jointly for ``A₀``, ``s = ζω_n``,
+    ``b ≥ 0`` and the equilibrium ``c`` (under friction the motion sticks away from
+    equilibrium, so the final value does not give ``c``).  ω_d comes from the half-cycle spacing
+    π/ω_d, ω_n = √(ω_d² + s²), ζ = s/ω_n.  Peaks are used while above 10·noise, and the first
+    half cycle is skipped (it may still carry the forced response).
+
+    Raises
+    ------
+    InputError
+        With fewer than five usable peaks.
+    """
+    from scipy.optimize import least_squares
+
+    first_t, first_p = half_cycle_peaks(y, sample_rate_hz, offset_guess, 10.0 * noise)
+    t, p = first_t[1:], first_p[1:]
+    if t.size < 5:
+        raise InputError("fewer than five half-cycle peaks above the noise for the Coulomb fit")
+    half = np.polyfit(np.arange(t.size), t, 1)[0]
+    omega_d = np.pi / half
+    t = t - t[0]
+    sign = np.where(p[0] >= offset_guess, 1.0, -1.0) * (-1.0) ** np.arange(t.size)
+    a0 = abs(p[0] - offset_guess)
+    rate0 = max(np.log(a0 / max(abs(p[-1] - offset_guess), 1e-12 * a0)) / max(t[-1], 1e-12), 1e-6)
+
+    def resid(q: np.ndarray) -> np.ndarray:
+        amp0, s_, b_, c_ = q
+        s_ = max(s_, 1e-12)
+        env = (amp0 + b_ / s_) * np.exp(-s_ * t) - b_ / s_
+        return c_ + sign * env - p
+
+    sol = least_squares(
+        resid,
+        x0=[a0, 0.5 * rate0, 0.1 * a0 * rate0, offset_guess],
+        bounds=([0.0, 0.0, 0.0, -np.inf], [np.inf, np.inf, np.inf, np.inf]),
+        x_scale=[a0, rate0, a0 * rate0, a0],
+    )
+    amp0, s_, b_, c_ = sol.x
+    omega_n = np.hypot(omega_d, s_)
+    return CoulombFit(
+        zeta=float(s_ / omega_n),
+        friction_rate=float(b_),
+        friction_amplitude=float(np.pi * b_ / (2.0 * omega_n)),
+        frequency_hz=float(omega_d / (2 * np.pi)),
+        amplitude0=float(amp0),
+        offset=float(c_),
+        n_peaks=int(t.size),
+    )
+
+
+@dataclass(frozen=True)
+class RingdownResult:
+    """Everything measured on one ring-down record.
+
+    Attributes
+    ----------
+    zeta : float
+        ζ by moving block (the primary result).
+    frequency_hz : float
+        Damped frequency [Hz] (zero crossings).
+    moving_block : MovingBlockResult
+        Details of the moving-block fit.
+    cross_check : PencilResult | None
+        Matrix-pencil result (None if it failed).
+    coulomb : CoulombFit | None
+        Viscous + Coulomb envelope fit (None if too few peaks).
+    zeta_std_bootstrap : float
+        Standard deviation of the moving-block ζ over a parametric bootstrap (the fitted decay
+        plus fresh noise of the measured level) [-].
+    window : DecayWindow
+        The free-decay window.
+    warnings : list[str]
+        Problems that did not stop the analysis.
+    """
+
+    zeta: float
+    frequency_hz: float
+    moving_block: MovingBlockResult
+    cross_check: PencilResult | None
+    coulomb: CoulombFit | None
+    zeta_std_bootstrap: float
+    window: DecayWindow
+    warnings: list[str] = field(default_factory=list)
+
+
+def ringdown(
+    y: np.ndarray,
+    sample_rate_hz: float,
+    drive: np.ndarray | None = None,
+    n_bootstrap: int = 20,
+    seed: int = 0,
+) -> RingdownResult:
+    """Analyse a ring-down record: free-decay window, moving block, matrix pencil, Coulomb fit.
+
+    Parameters
+    ----------
+    y : numpy.ndarray
+        Response samples (e.g. flap angle) [channel unit].
+    sample_rate_hz : float
+        Sample rate [Hz].
+    drive : numpy.ndarray, optional
+        Drive channel; the decay starts after it is cut.
+    n_bootstrap : int
+        Parametric-bootstrap replicas for ``zeta_std_bootstrap`` (0 skips it).
+    seed : int
+        Seed of the bootstrap noise.
+
+    Raises
+    ------
+    InputError
+        If no usable free decay is found.
+    """
+    win = free_decay_window(y, sample_rate_hz, drive)
+    seg = np.asarray(y[win.start:win.stop], dtype=float) - win.offset
+    # frequency from zero crossings over the part well above the noise
+    env = _moving_max(np.abs(seg), max(2, int(sample_rate_hz / win.frequency_hz)))
+    strong = np.flatnonzero(env > 10.0 * win.noise)
+    zc_end = int(strong[-1]) + 1 if strong.size else seg.size
+    f_d = zero_crossing_frequency(seg[:zc_end], sample_rate_hz, frequency_hz=win.frequency_hz)
+    t_start = win.start / sample_rate_hz
+    mb = moving_block(seg, sample_rate_hz, f_d, win.noise, t_offset_s=t_start)
+    warnings: list[str] = []
+    try:
+        mp = matrix_pencil(seg[:zc_end], sample_rate_hz, f_d)
+    except InputError as exc:
+        mp = None
+        warnings.append(f"matrix pencil: {exc}")
+    try:
+        cf = coulomb_envelope_fit(seg, sample_rate_hz, win.noise)
+    except InputError as exc:
+        cf = None
+        warnings.append(f"coulomb fit: {exc}")
+    std = float("nan")
+    if n_bootstrap > 1:
+        rng = np.random.default_rng(seed)
+        ts = np.arange(seg.size) / sample_rate_hz
+        omega = 2 * np.pi * f_d
+        e = np.exp(-mb.sigma * ts)
+        basis = np.column_stack([e * np.cos(omega * ts), e * np.sin(omega * ts)])
+        coef, *_ = np.linalg.lstsq(basis, seg, rcond=None)
+        model = basis @ coef
+        reps = []
+        for _ in range(n_bootstrap):
+            replica = model + rng.normal(0.0, win.noise, seg.size)
+            try:
+                reps.append(moving_block(replica, sample_rate_hz, f_d, win.noise,
+                                         block_periods=mb.block_periods).zeta)
+            except InputError:
+                continue
+        if len(reps) > 1:
+            std = float(np.std(reps, ddof=1))
+    return RingdownResult(
+        zeta=mb.zeta,
+        frequency_hz=f_d,
+        moving_block=mb,
+        cross_check=mp,
+        coulomb=cf,
+        zeta_std_bootstrap=std,
+        window=win,
+        warnings=warnings,
+    )
+
+
+def zeta_scatter(zetas: np.ndarray) -> tuple[float, float, int]:
+    """Mean, sample standard deviation and count of ζ over repeated ring-downs.
+
+    This — not a regression standard error — is the uncertainty of ζ (reference page §9: the
+    regression error of overlapping blocks understates the scatter about 16×).
+    """
+    z = np.asarray(zetas, dtype=float)
+    z = z[np.isfinite(z)]
+    if z.size == 0:
+        return float("nan"), float("nan"), 0
+    std = float(np.std(z, ddof=1)) if z.size > 1 else float("nan")
+    return float(np.mean(z)), std, int(z.size)

@@ -1,0 +1,392 @@
+"""Rotor speed, azimuth and harmonic content of rotor test records.
+
+Conventions (see ``docs/measurement.md``):
+
+- Azimuth ψ = 0 at each rising edge of the 1/rev pulse, increasing linearly in time between
+  consecutive edges (edge times first smoothed, see :func:`smooth_edges`).
+- n/rev harmonics: ``y(ψ) = y0 + Σ A_n cos(nψ + φ_n)``. The amplitude ``A_n`` is half the
+  peak-to-peak of that harmonic; the phase ``φ_n`` is relative to the 1/rev pulse.
+- Tones (a frequency that need not be a whole harmonic, e.g. 10 Hz at 2000 rpm, or at 0 rpm):
+  ``y(t) = A cos(2π f (t − t_start) + φ)`` with ``t_start`` the first sample; the phase of the flap
+  relative to the drive is ``φ_flap − φ_drive`` wrapped to (−180°, 180°] (negative = flap lags).
+
+All functions are pure: numpy arrays in, numbers out; nothing here knows about files.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from smartrotor.errors import InputError
+
+#: default number of consecutive 1/rev edges over which a local quadratic smooths trigger jitter
+SMOOTH_REVS = 31
+
+
+def pulse_edges(
+    pulse: np.ndarray, sample_rate_hz: float, t0_s: float = 0.0, min_contrast: float = 8.0
+) -> np.ndarray:
+    """Times of the rising edges of a 1/rev pulse train [s].
+
+    The two levels are the 2nd and 99.8th percentiles; a pulse is active-high if it is high less
+    than half the time, otherwise the signal is inverted first.  Edges are found with hysteresis
+    (40 % / 60 % of the level difference) and located to a fraction of a sample by linear
+    interpolation of the 50 % crossing.
+
+    Parameters
+    ----------
+    pulse : numpy.ndarray
+        Pulse channel samples [any unit].
+    sample_rate_hz : float
+        Sample rate [Hz].
+    t0_s : float
+        Time of the first sample [s].
+    min_contrast : float
+        Required ratio of the level difference to the noise of the low level.
+
+    Returns
+    -------
+    numpy.ndarray
+        Rising-edge times [s]; empty if the channel holds no pulse train.
+    """
+    y = np.asarray(pulse, dtype=float)
+    if y.size < 4 or not np.all(np.isfinite(y)):
+        return np.empty(0)
+    lo, hi = np.percentile(y, [2.0, 99.8])
+    if np.mean(y > 0.5 * (lo + hi)) > 0.5:
+        y = -y
+        lo, hi = -hi, -lo
+    span = hi - lo
+    low_part = y[y < lo + 0.5 * span]
+    noise = 1.4826 * np.median(np.abs(low_part - np.median(low_part))) if low_part.size else 0.0
+    if span <= 0 or span < min_contrast * noise:
+        return np.empty(0)
+    mid = lo + 0.5 * span
+    state = np.full(y.size, np.nan)
+    state[y > lo + 0.6 * span] = 1.0
+    state[y < lo + 0.4 * span] = 0.0
+    idx = np.where(np.isfinite(state), np.arange(y.size), 0)
+    np.maximum.accumulate(idx, out=idx)
+    filled = state[idx]
+    filled[~np.isfinite(filled)] = filled[np.isfinite(filled)][0] if np.any(
+        np.isfinite(filled)) else 0.0
+    rising = np.flatnonzero((filled[1:] == 1.0) & (filled[:-1] == 0.0)) + 1
+    times = []
+    for i in rising:
+        j = i
+        while j > 0 and y[j - 1] >= mid:  # walk back to the 50 % crossing
+            j -= 1
+        if j == 0:
+            continue
+        frac = (mid - y[j - 1]) / (y[j] - y[j - 1])
+        times.append(j - 1 + frac)
+    return t0_s + np.asarray(times, dtype=float) / sample_rate_hz
+
+
+def smooth_edges(edges: np.ndarray, window: int = SMOOTH_REVS) -> np.ndarray:
+    """Smooth 1/rev edge times by a local quadratic in the revolution index (Savitzky–Golay).
+
+    Trigger jitter is uncorrelated from one revolution to the next while the rotor speed, held by
+    the rotor's inertia, changes slowly; a quadratic over ``window`` consecutive edges keeps speed
+    drifts and removes most of the jitter (its variance by a factor ≈ 9/(4·window) at the centre).
+
+    Parameters
+    ----------
+    edges : numpy.ndarray
+        Edge times [s].
+    window : int
+        Number of edges in the local fit (odd; reduced to the number of edges; < 5 disables).
+    """
+    e = np.asarray(edges, dtype=float)
+    w = min(int(window), e.size)
+    if w % 2 == 0:
+        w -= 1
+    if w < 5:
+        return e.copy()
+    k = np.arange(w) - w // 2
+    vander = np.vander(k, 3, increasing=True)
+    pinv = np.linalg.pinv(vander)  # 3 x w: coefficients of the local quadratic
+    windows = np.lib.stride_tricks.sliding_window_view(e, w)  # (n-w+1, w)
+    coef = windows @ pinv.T  # (n-w+1, 3)
+    out = coef[:, 0].copy()
+    half = w // 2
+    head = np.vander(np.arange(-half, 0), 3, increasing=True) @ coef[0]
+    tail = np.vander(np.arange(1, half + 1), 3, increasing=True) @ coef[-1]
+    return np.concatenate([head, out, tail])
+
+
+def rotor_speed_rpm(edges: np.ndarray) -> float:
+    """Mean rotor speed [rpm] from 1/rev edge times: least-squares slope of time against index."""
+    e = np.asarray(edges, dtype=float)
+    if e.size < 2:
+        raise InputError("rotor speed needs at least two 1/rev pulses")
+    k = np.arange(e.size) - (e.size - 1) / 2.0
+    period = float(np.sum(k * (e - e.mean())) / np.sum(k * k))
+    return 60.0 / period
+
+
+def pulse_irregularity(edges: np.ndarray) -> float:
+    """Largest relative deviation of a 1/rev period from the median period (0 = regular)."""
+    periods = np.diff(np.asarray(edges, dtype=float))
+    if periods.size == 0:
+        return float("inf")
+    med = np.median(periods)
+    return float(np.max(np.abs(periods - med)) / med)
+
+
+def azimuth(t: np.ndarray, edges: np.ndarray) -> np.ndarray:
+    """Rotor azimuth [rad] at times ``t``: 2π·(k + fraction of revolution k); NaN outside edges."""
+    e = np.asarray(edges, dtype=float)
+    psi = np.interp(t, e, 2.0 * np.pi * np.arange(e.size), left=np.nan, right=np.nan)
+    return psi
+
+
+@dataclass(frozen=True)
+class NRevHarmonics:
+    """n/rev content of a channel over whole revolutions.
+
+    Attributes
+    ----------
+    rpm : float
+        Mean rotor speed [rpm].
+    n : numpy.ndarray
+        Harmonic numbers 1…n_max.
+    amplitude : numpy.ndarray
+        ``A_n`` [channel unit] (half peak-to-peak).
+    phase_deg : numpy.ndarray
+        ``φ_n`` relative to the 1/rev pulse [deg], in (−180, 180].
+    mean : float
+        Mean over the revolutions analysed [channel unit].
+    n_revolutions : int
+        Whole revolutions analysed.
+    """
+
+    rpm: float
+    n: np.ndarray
+    amplitude: np.ndarray
+    phase_deg: np.ndarray
+    mean: float
+    n_revolutions: int
+
+
+def _trapezoid(values: np.ndarray, x: np.ndarray) -> complex:
+    return complex(np.sum(0.5 * (values[1:] + values[:-1]) * np.diff(x)))
+
+
+def nrev_harmonics(
+    y: np.ndarray,
+    sample_rate_hz: float,
+    edges: np.ndarray,
+    n_max: int = 10,
+    t0_s: float = 0.0,
+    smooth: int = SMOOTH_REVS,
+) -> NRevHarmonics:
+    """Amplitudes and phases of the n/rev harmonics over the whole revolutions of a record.
+
+    ``c_n = 1/(2πK) ∫ y e^{−inψ} dψ`` over the K whole revolutions between the first and last
+    1/rev edge, by the trapezoidal rule on the original samples in the azimuth variable (the
+    end samples interpolated onto the edges).  This is synchronous averaging without resampling,
+    so no interpolation filter attenuates the higher harmonics, and no leakage arises from a
+    record that is not a whole number of revolutions.  ``A_n = 2|c_n|``, ``φ_n = arg c_n``.
+
+    Parameters
+    ----------
+    y : numpy.ndarray
+        Channel samples [any unit].
+    sample_rate_hz : float
+        Sample rate [Hz].
+    edges : numpy.ndarray
+        1/rev rising-edge times [s] (from :func:`pulse_edges`).
+    n_max : int
+        Highest harmonic.
+    t0_s : float
+        Time of the first sample [s].
+    smooth : int
+        Window of :func:`smooth_edges` (< 5 uses the raw edges).
+
+    Raises
+    ------
+    InputError
+        With fewer than two edges inside the record, or a non-finite sample in the analysed span.
+    """
+    y = np.asarray(y, dtype=float)
+    e_raw = np.asarray(edges, dtype=float)
+    if e_raw.size < 2:
+        raise InputError("n/rev harmonics need at least two 1/rev pulses (one revolution)")
+    if n_max < 1:
+        raise InputError(f"n_max must be >= 1, got {n_max}")
+    e = smooth_edges(e_raw, smooth)
+    t = t0_s + np.arange(y.size) / sample_rate_hz
+    inside = (t > e[0]) & (t < e[-1])
+    if not np.any(inside):
+        raise InputError("the 1/rev edges lie outside the record")
+    ts = np.concatenate([[e[0]], t[inside], [e[-1]]])
+    ys = np.concatenate([[np.interp(e[0], t, y)], y[inside], [np.interp(e[-1], t, y)]])
+    if not np.all(np.isfinite(ys)):
+        raise InputError("non-finite samples in the revolutions analysed")
+    psi = azimuth(ts, e)
+    psi[0], psi[-1] = 0.0, 2.0 * np.pi * (e.size - 1)
+    total = psi[-1]
+    n = np.arange(1, n_max + 1)
+    coeffs = np.array([_trapezoid(ys * np.exp(-1j * k * psi), psi) for k in n]) / total
+    mean = _trapezoid(ys, psi).real / total
+    return NRevHarmonics(
+        rpm=rotor_speed_rpm(e_raw),
+        n=n,
+        amplitude=2.0 * np.abs(coeffs),
+        phase_deg=np.degrees(np.angle(coeffs)),
+        mean=mean,
+        n_revolutions=int(e.size - 1),
+    )
+
+
+def dominant_frequency(
+    y: np.ndarray,
+    sample_rate_hz: float,
+    f_min_hz: float = 0.0,
+    f_max_hz: float | None = None,
+    hann: bool = True,
+) -> float:
+    """Frequency of the strongest spectral line [Hz], refined to a fraction of a bin.
+
+    Hann-windowed FFT peak in ``[f_min_hz, f_max_hz]``, then golden-section maximisation, within
+    ±1 bin, of the variance explained by a least-squares sinusoid (exact for one tone in noise,
+    free of the bias the negative-frequency image gives a periodogram peak).  ``hann=False``
+    uses no window (for a transient at the start of a record, which a Hann window would hide).
+    """
+    y = np.asarray(y, dtype=float)
+    y = y - y.mean()
+    n = y.size
+    if n < 8:
+        raise InputError("too few samples to estimate a frequency")
+    nfft = 1 << int(np.ceil(np.log2(4 * n)))
+    spec = np.abs(np.fft.rfft(y * np.hanning(n) if hann else y, nfft))
+    freqs = np.fft.rfftfreq(nfft, 1.0 / sample_rate_hz)
+    band = (freqs >= max(f_min_hz, 0.5 * sample_rate_hz / n)) & (
+        freqs <= (f_max_hz if f_max_hz is not None else 0.5 * sample_rate_hz)
+    )
+    if not np.any(band):
+        raise InputError("empty frequency band")
+    f0 = float(freqs[band][np.argmax(spec[band])])
+    t = np.arange(n) / sample_rate_hz
+
+    def power(f: float) -> float:  # minus the variance explained by a sinusoid at f
+        w = 2 * np.pi * f * t
+        basis = np.column_stack([np.cos(w), np.sin(w), np.ones_like(t)])
+        coef, *_ = np.linalg.lstsq(basis, y, rcond=None)
+        return -float(np.dot(basis @ coef, y))
+
+    return _golden(power, f0 - sample_rate_hz / n, f0 + sample_rate_hz / n)
+
+
+def _golden(fun, a: float, b: float, tol: float = 1e-10, max_iter: int = 80) -> float:  # noqa: ANN001
+    """Minimise a unimodal scalar function on [a, b] by golden-section search."""
+    g = (np.sqrt(5.0) - 1.0) / 2.0
+    c, d = b - g * (b - a), a + g * (b - a)
+    fc, fd = fun(c), fun(d)
+    for _ in range(max_iter):
+        if abs(b - a) < tol * max(1.0, abs(a)):
+            break
+        if fc < fd:
+            b, d, fd = d, c, fc
+            c = b - g * (b - a)
+            fc = fun(c)
+        else:
+            a, c, fc = c, d, fd
+            d = a + g * (b - a)
+            fd = fun(d)
+    return 0.5 * (a + b)
+
+
+@dataclass(frozen=True)
+class Tone:
+    """Amplitude and phase of one frequency in a record.
+
+    Attributes
+    ----------
+    frequency_hz : float
+        Frequency analysed [Hz].
+    amplitude : float
+        ``A`` [channel unit] (half peak-to-peak).
+    phase_deg : float
+        ``φ`` of ``A cos(2πf(t − t_start) + φ)`` [deg].
+    mean : float
+        Steady value [channel unit].
+    """
+
+    frequency_hz: float
+    amplitude: float
+    phase_deg: float
+    mean: float
+
+
+def tone(
+    y: np.ndarray,
+    sample_rate_hz: float,
+    frequency_hz: float,
+    edges: np.ndarray | None = None,
+    n_rev: int = 10,
+    n_overtones: int = 3,
+    t0_s: float = 0.0,
+) -> Tone:
+    """Amplitude and phase of ``y`` at ``frequency_hz`` by a least-squares harmonic fit.
+
+    The model holds a constant, the tone and its overtones ``k·f`` (k ≤ ``n_overtones``), and —
+    when 1/rev ``edges`` are given — the n/rev harmonics (n ≤ ``n_rev``) in the azimuth, so rotor
+    harmonics do not leak into a tone that is not a whole harmonic (vacuum tests at 10 Hz).
+    A harmonic within one frequency-resolution bin (1/record length) of a tone component is
+    left out: the tone stands for it.  The fit is over the whole excitation periods of the record
+    (within the 1/rev edges when given).
+
+    Raises
+    ------
+    InputError
+        If the frequency is not positive or below one period per record.
+    """
+    y = np.asarray(y, dtype=float)
+    if not np.isfinite(frequency_hz) or frequency_hz <= 0:
+        raise InputError(f"tone frequency must be positive, got {frequency_hz}")
+    t = t0_s + np.arange(y.size) / sample_rate_hz
+    keep = np.isfinite(y)
+    psi = None
+    if edges is not None and len(edges) >= 2:
+        e = smooth_edges(np.asarray(edges, dtype=float))
+        keep &= (t >= e[0]) & (t <= e[-1])
+        psi = azimuth(t, e)
+    t_k = t[keep]
+    if t_k.size < 4:
+        raise InputError("too few valid samples for a tone fit")
+    periods = np.floor((t_k[-1] - t_k[0]) * frequency_hz)
+    if periods < 1:
+        raise InputError(f"record shorter than one period of {frequency_hz} Hz")
+    keep &= t <= t_k[0] + periods / frequency_hz + 0.5 / sample_rate_hz
+    tt = t[keep] - t0_s
+    cols = [np.ones_like(tt)]
+    tone_freqs = [k * frequency_hz for k in range(1, n_overtones + 1)]
+    for f in tone_freqs:
+        cols += [np.cos(2 * np.pi * f * tt), np.sin(2 * np.pi * f * tt)]
+    if psi is not None:
+        rotor_hz = rotor_speed_rpm(edges) / 60.0
+        resolution = 1.0 / (tt[-1] - tt[0])
+        p = psi[keep]
+        for n in range(1, n_rev + 1):
+            if min(abs(n * rotor_hz - f) for f in tone_freqs) < resolution:
+                continue
+            cols += [np.cos(n * p), np.sin(n * p)]
+    basis = np.column_stack(cols)
+    coef, *_ = np.linalg.lstsq(basis, y[keep], rcond=None)
+    a, b = coef[1], coef[2]  # A cos(ωt + φ) = A cosφ cos ωt − A sinφ sin ωt
+    return Tone(
+        frequency_hz=float(frequency_hz),
+        amplitude=float(np.hypot(a, b)),
+        phase_deg=float(np.degrees(np.arctan2(-b, a))),
+        mean=float(coef[0]),
+    )
+
+
+def wrap_deg(angle: float) -> float:
+    """Wrap an angle to (−180°, 180°]."""
+    w = (angle + 180.0) % 360.0 - 180.0
+    return 180.0 if w == -180.0 else float(w)
