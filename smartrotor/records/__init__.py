@@ -1,1 +1,4 @@
-"""Test records: readers (TDMS, LVM, CSV), campaign schema, calibration, HDF5 store.  Knows nothing of the physics."""
+"""Test records: readers (TDMS, LVM, CSV), campaign schema, calibration, QC, HDF5 store.
+
+Knows nothing of the physics.
+"""

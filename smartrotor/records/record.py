@@ -100,7 +100,7 @@ class Record:
         )
 
     def has(self, name: str) -> bool:
-        """True if :meth:`resolve` finds exactly one channel for ``name``."""
+        """Tell whether :meth:`resolve` finds exactly one channel for ``name``."""
         try:
             self.resolve(name)
         except RecordError:
@@ -108,9 +108,9 @@ class Record:
         return True
 
     def channel(self, name: str) -> np.ndarray:
-        """Samples of channel ``name`` (see :meth:`resolve`)."""
+        """Return the samples of channel ``name`` (see :meth:`resolve`)."""
         return self.channels[self.resolve(name)]
 
     def unit(self, name: str) -> str:
-        """Unit string of channel ``name`` as written in the file."""
+        """Return the unit string of channel ``name`` as written in the file."""
         return self.units.get(self.resolve(name), "")

@@ -1,1 +1,4 @@
-"""Signal processing of test records: n/rev harmonics and damping from ring-downs.  Knows nothing of the physics."""
+"""Signal processing of test records: n/rev harmonics and damping from ring-downs.
+
+Knows nothing of the physics.
+"""

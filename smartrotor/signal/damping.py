@@ -29,7 +29,7 @@ SNR_END = 10.0
 
 
 def noise_level(y: np.ndarray) -> float:
-    """Standard deviation of white measurement noise in ``y`` [channel unit].
+    """Estimate the standard deviation of white measurement noise in ``y`` [channel unit].
 
     The smaller of two estimates: the scatter of the last 10 % of the record about its mean, and
     the median absolute second difference (1.4826·MAD/√6), which ignores a slowly varying signal.

@@ -28,7 +28,7 @@ SMOOTH_REVS = 31
 def pulse_edges(
     pulse: np.ndarray, sample_rate_hz: float, t0_s: float = 0.0, min_contrast: float = 8.0
 ) -> np.ndarray:
-    """Times of the rising edges of a 1/rev pulse train [s].
+    """Find the times of the rising edges of a 1/rev pulse train [s].
 
     The two levels are the 2nd and 99.8th percentiles; a pulse is active-high if it is high less
     than half the time, otherwise the signal is inverted first.  Edges are found with hysteresis

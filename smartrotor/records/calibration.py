@@ -1,0 +1,138 @@
+"""Calibration of raw channels to physical quantities in SI units.
+
+- Per channel: ``gain``/``offset`` (``q = gain·(v − offset)``) or a ``polynomial``
+  (``q = Σ c_i v^i``, e.g. the Hall sensor's flap-angle curve), with ``input_unit`` (the raw
+  unit the coefficients expect; the file's unit is converted to it first) and ``unit`` (the unit
+  of the result, converted to SI afterwards).
+- Rotating balance: ``[T, M_flap, Q]ᵀ = K · (v − v₀)`` with a 3×3 matrix ``K`` and offsets
+  ``v₀`` applied to the channels ``balance_1…3``; ``units`` are the units of the three results.
+
+A channel without an entry keeps its file unit, converted to SI.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from smartrotor.errors import ConfigError, InputError
+from smartrotor.records._units import convert, to_si
+
+#: SI unit of each calibrated canonical channel
+SI_UNITS = {"flap": "radian", "once_per_rev": "V", "drive": "V", "drive_s1": "V",
+            "drive_s2": "V", "thrust": "N", "flap_moment": "N*m", "torque": "N*m"}
+BALANCE_OUTPUTS = ("thrust", "flap_moment", "torque")
+
+
+@dataclass(frozen=True)
+class Channel:
+    """A calibrated channel: samples in SI and the unit name."""
+
+    data: np.ndarray
+    unit: str
+
+
+def apply_channel_calibration(
+    values: np.ndarray, file_unit: str, cal: Mapping[str, Any] | None, name: str
+) -> Channel:
+    """Calibrate one channel and convert it to SI.
+
+    Parameters
+    ----------
+    values : numpy.ndarray
+        Raw samples in ``file_unit``.
+    file_unit : str
+        Unit written in the file (``""``: taken to be the calibration's ``input_unit``).
+    cal : mapping or None
+        ``gain``/``offset`` or ``polynomial``, ``input_unit``, ``unit``.
+    name : str
+        Canonical name (for messages and the SI target).
+
+    Raises
+    ------
+    ConfigError
+        If units are incompatible (naming the channel).
+    """
+    v = np.asarray(values, dtype=float)
+    try:
+        if cal:
+            in_unit = cal.get("input_unit", file_unit or "")
+            if file_unit and in_unit:
+                v = np.asarray(convert(v, file_unit, in_unit))
+            if "polynomial" in cal:
+                q = np.polynomial.polynomial.polyval(v, np.asarray(cal["polynomial"], float))
+            else:
+                q = float(cal.get("gain", 1.0)) * (v - float(cal.get("offset", 0.0)))
+            unit = cal.get("unit", in_unit)
+        else:
+            q, unit = v, file_unit
+        target = SI_UNITS.get(name)
+        if target is None or unit == "":
+            data, si = to_si(q, unit) if unit else (q, "")
+        else:
+            data, si = np.asarray(convert(q, unit, target)), target
+    except InputError as exc:
+        raise ConfigError(f"calibration of channel {name!r}: {exc}") from exc
+    return Channel(np.asarray(data, dtype=float), si)
+
+
+def apply_balance(
+    inputs: Mapping[str, np.ndarray], file_units: Mapping[str, str], cal: Mapping[str, Any]
+) -> dict[str, Channel]:
+    """Apply the 3×3 balance matrix: thrust [N], flap moment [N·m], torque [N·m].
+
+    Raises
+    ------
+    ConfigError
+        If the matrix is singular-shaped or units are incompatible.
+    """
+    names = list(cal.get("inputs", ["balance_1", "balance_2", "balance_3"]))
+    in_unit = cal.get("input_unit", "")
+    rows = []
+    for n in names:
+        v = np.asarray(inputs[n], dtype=float)
+        fu = file_units.get(n, "")
+        if fu and in_unit:
+            try:
+                v = np.asarray(convert(v, fu, in_unit))
+            except InputError as exc:
+                raise ConfigError(f"balance calibration, channel {n!r}: {exc}") from exc
+        rows.append(v)
+    v = np.vstack(rows)
+    k = np.asarray(cal["matrix"], dtype=float)
+    if k.shape != (3, 3):
+        raise ConfigError(f"balance calibration: matrix must be 3x3, got {k.shape}")
+    v0 = np.asarray(cal.get("offsets", [0.0, 0.0, 0.0]), dtype=float)[:, None]
+    q = k @ (v - v0)
+    units = list(cal.get("units", ["N", "N*m", "N*m"]))
+    out = {}
+    for i, name in enumerate(BALANCE_OUTPUTS):
+        try:
+            out[name] = Channel(np.asarray(convert(q[i], units[i], SI_UNITS[name])),
+                                SI_UNITS[name])
+        except InputError as exc:
+            raise ConfigError(f"balance calibration, output {name!r}: {exc}") from exc
+    return out
+
+
+def calibrate(
+    raw: Mapping[str, np.ndarray], file_units: Mapping[str, str], calibration: Mapping[str, Any]
+) -> dict[str, Channel]:
+    """Calibrate canonical raw channels (after the channel map) into SI physical channels."""
+    out: dict[str, Channel] = {}
+    balance_in = {k: raw[k] for k in ("balance_1", "balance_2", "balance_3") if k in raw}
+    if balance_in:
+        if len(balance_in) != 3 or "balance" not in calibration:
+            raise ConfigError(
+                "balance channels need all of balance_1..3 and a 'balance' calibration entry"
+            )
+        out.update(apply_balance(balance_in, file_units, calibration["balance"]))
+    for name, values in raw.items():
+        if name.startswith("balance_"):
+            continue
+        out[name] = apply_channel_calibration(values, file_units.get(name, ""),
+                                              calibration.get(name), name)
+    return out
