@@ -1,0 +1,157 @@
+"""Damping from ring-downs against exact viscous decays and a time-marched friction oscillator.
+
+References: the closed-form decay y = e^{-ζω_n t} cos(ω_d t) (truth ζ, ω_d = ω_n√(1−ζ²)); the
+viscous+Coulomb oscillator integrated by scipy's solve_ivp (reference page §6); §9's pitfall of
+fitting into the noise floor.
+"""
+
+import importlib.util
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from smartrotor.errors import InputError
+from smartrotor.records.readers import read_record
+from smartrotor.signal.damping import (
+    coulomb_envelope_fit,
+    matrix_pencil,
+    moving_block,
+    ringdown,
+    zero_crossing_frequency,
+    zeta_scatter,
+)
+
+_spec = importlib.util.spec_from_file_location("_sig_conftest", Path(__file__).with_name(
+    "conftest.py"))
+_conf = importlib.util.module_from_spec(_spec)
+sys.modules.setdefault("_sig_conftest", _conf)
+_spec.loader.exec_module(_conf)
+decay = _conf.decay
+
+ZETAS = [0.03, 0.05, 0.1, 0.15, 0.2]
+
+
+@pytest.mark.parametrize("fmt", ["tdms", "lvm", "csv"])
+@pytest.mark.parametrize("zeta", ZETAS)
+def test_ringdown_recovers_zeta_and_frequency_in_every_format(write_record, fmt, zeta):
+    t, y, drive, fd = decay(zeta, noise=0.005, seed=int(zeta * 1000), offset=0.05)
+    path = write_record(fmt, {"flap": y, "drive": drive}, 2000.0)
+    rec = read_record(path)
+    r = ringdown(rec.channel("flap"), rec.sample_rate_hz, drive=rec.channel("drive"))
+    assert r.zeta == pytest.approx(zeta, rel=0.10)
+    assert r.frequency_hz == pytest.approx(fd, rel=0.02)
+    assert r.cross_check is not None
+    assert r.cross_check.zeta == pytest.approx(r.zeta, rel=0.15)
+    # block length a whole number of periods, fit window inside the decay
+    periods = r.moving_block.block_length_s * r.frequency_hz
+    assert abs(periods - round(periods)) < 0.05 * max(1, round(periods))
+    assert r.moving_block.fit_start_s >= 0.25 - 0.1 / fd  # starts at the cut (0.25 s)
+
+
+@pytest.mark.parametrize("zeta", ZETAS)
+def test_ringdown_without_drive_channel(zeta):
+    t, y, _, fd = decay(zeta, seed=3)
+    r = ringdown(y, 2000.0)
+    assert r.zeta == pytest.approx(zeta, rel=0.10)
+    assert r.frequency_hz == pytest.approx(fd, rel=0.02)
+
+
+def test_fit_stops_before_noise_floor():
+    # §9: a whole record decaying to e^-10 with 5 % noise biased a naive fit to 0.61 of σ
+    zeta = 0.05
+    t, y, drive, fd = decay(zeta, noise=0.05, post_decays=10.0, seed=5)
+    r = ringdown(y, 2000.0, drive=drive)
+    assert r.zeta == pytest.approx(zeta, rel=0.10)
+    sigma = zeta * 2 * np.pi * 20.0
+    # the fit ends while the envelope is still well above the noise
+    assert np.exp(-sigma * (r.moving_block.fit_end_s - 0.25)) > 5 * 0.05 / np.sqrt(
+        r.moving_block.block_length_s * 2000.0)
+
+
+def test_moving_block_noise_free_heavily_damped():
+    # closed form: noise-free decay, ζ = 0.2, one-period blocks
+    zeta = 0.2
+    t, y, _, fd = decay(zeta, noise=1e-6, pre_s=0.0)
+    for iterations in (0, 3):
+        mb = moving_block(y, 2000.0, fd, 1e-6, block_periods=1, ripple_iterations=iterations)
+        assert mb.zeta == pytest.approx(zeta, rel=0.005)
+
+
+def test_zero_crossing_frequency_exact_for_decay():
+    t, y, _, fd = decay(0.2, noise=0.0, pre_s=0.0, post_decays=4)
+    assert zero_crossing_frequency(y, 2000.0, frequency_hz=fd) == pytest.approx(fd, rel=1e-4)
+
+
+def test_matrix_pencil_noise_free():
+    t, y, _, fd = decay(0.1, noise=0.0, pre_s=0.0, post_decays=5, offset=0.3)
+    mp = matrix_pencil(y, 2000.0, fd)
+    assert mp.zeta == pytest.approx(0.1, rel=1e-4)
+    assert mp.frequency_hz == pytest.approx(fd, rel=1e-5)
+
+
+def friction_oscillator(zeta, fc, fn=20.0, fs=2000.0, duration=4.0, x0=1.0):
+    """x'' + 2ζω x' + ω² x + ω² fc sign(x') = 0 by solve_ivp, half cycle by half cycle.
+
+    ``fc`` = F_c/k. Each half cycle has a constant friction sign; an event stops at ẋ = 0; the
+    motion sticks when |x| <= fc at a turning point.
+    """
+    wn = 2 * np.pi * fn
+    t = np.arange(int(duration * fs)) / fs
+    out = np.zeros_like(t)
+    sgn, tcur, x = -1.0, 0.0, x0
+    while tcur < duration and abs(x) > fc:
+        def rhs(_, q, sg=sgn):
+            return [q[1], -2 * zeta * wn * q[1] - wn**2 * q[0] - wn**2 * fc * sg]
+
+        def stop(_, q):
+            return q[1]
+
+        stop.terminal, stop.direction = True, -sgn
+        sol = solve_ivp(rhs, [tcur, duration], [x, 0.0], events=stop, dense_output=True,
+                        rtol=1e-10, atol=1e-12)
+        tend = sol.t_events[0][0] if sol.t_events[0].size else duration
+        m = (t >= tcur) & (t < tend)
+        out[m] = sol.sol(t[m])[0]
+        x, tcur, sgn = sol.sol(tend)[0], tend, -sgn
+    out[t >= tcur] = x
+    return t, out
+
+
+@pytest.mark.parametrize("zeta,fc", [(0.02, 0.005), (0.03, 0.01), (0.05, 0.02), (0.1, 0.01)])
+def test_coulomb_fit_separates_viscous_and_friction(zeta, fc):
+    t, x = friction_oscillator(zeta, fc)
+    y = x + 0.005 * np.random.default_rng(1).standard_normal(x.size)
+    fit = coulomb_envelope_fit(y, 2000.0, 0.005)
+    assert fit.zeta == pytest.approx(zeta, rel=0.10)
+    assert fit.friction_amplitude == pytest.approx(fc, rel=0.10)
+    # a pure exponential (moving block) reads an apparent ζ_eq > ζ (reference page §6)
+    assert ringdown(y, 2000.0, n_bootstrap=0).zeta > 1.1 * zeta
+
+
+def test_coulomb_fit_on_viscous_decay_finds_no_friction():
+    t, y, _, _ = decay(0.05, noise=0.005, pre_s=0.0)
+    fit = coulomb_envelope_fit(y, 2000.0, 0.005)
+    assert fit.zeta == pytest.approx(0.05, rel=0.05)
+    assert fit.friction_amplitude < 0.002
+
+
+def test_bootstrap_scatter_matches_repeat_scatter():
+    # the parametric bootstrap should describe the real scatter over independent repeats
+    zs, boots = [], []
+    for seed in range(12):
+        _, y, d, _ = decay(0.1, noise=0.02, seed=100 + seed)
+        r = ringdown(y, 2000.0, drive=d, n_bootstrap=20, seed=seed)
+        zs.append(r.zeta)
+        boots.append(r.zeta_std_bootstrap)
+    mean, std, n = zeta_scatter(np.array(zs))
+    assert n == 12 and mean == pytest.approx(0.1, rel=0.05)
+    assert 0.4 < np.median(boots) / std < 2.5
+
+
+def test_no_decay_is_an_input_error():
+    t = np.arange(4000) / 2000.0
+    with pytest.raises(InputError):
+        ringdown(1e-3 * np.random.default_rng(0).standard_normal(t.size), 2000.0)
