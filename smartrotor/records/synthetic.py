@@ -164,7 +164,7 @@ def campaign_yaml(name: str, fs: float, seed: int) -> str:
 
 def synthetic_amplitude_deg(rpm: float, f_hz: float) -> float:
     """Made-up flap amplitude of the sensor model [deg] (no physics: a smooth decline)."""
-    return 10.0 - 6.0 * (rpm / 900.0) ** 2 + 1.5 * math.exp(-((f_hz - 60.0) / 15.0) ** 2)
+    return 10.0 / (1.0 + 1.5 * (rpm / 900.0) ** 2) + 1.5 * math.exp(-((f_hz - 60.0) / 15.0) ** 2)
 
 
 RUNSHEET_HEADER = ("run_id,file,test,series,rpm,excitation_hz,voltage_rms,ac_bias,collective_deg,"

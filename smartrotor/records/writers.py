@@ -82,7 +82,8 @@ def write_lvm(
     table = np.column_stack([np.arange(n) * dt] + [np.asarray(channels[k]) for k in names])
     with open(path, "w", encoding="utf8", newline="\n") as handle:
         handle.write("\n".join(head) + "\n")
-        np.savetxt(handle, table, delimiter="\t", fmt=f"%.{decimals}g")
+        np.savetxt(handle, table, delimiter="\t",
+                   fmt=["%.10g"] + [f"%.{decimals}g"] * len(names))
 
 
 def write_csv(
@@ -99,5 +100,5 @@ def write_csv(
     t = np.arange(n) / sample_rate_hz
     header = ["time [s]"] + [f"{k} [{units[k]}]" if units.get(k) else k for k in names]
     table = np.column_stack([t] + [np.asarray(channels[k]) for k in names])
-    np.savetxt(path, table, delimiter=",", fmt=f"%.{decimals}g", header=",".join(header),
-               comments="")
+    np.savetxt(path, table, delimiter=",", fmt=["%.10g"] + [f"%.{decimals}g"] * len(names),
+               header=",".join(header), comments="")

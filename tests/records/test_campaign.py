@@ -1,0 +1,80 @@
+"""Campaign and run-sheet validation (JSON schemas), listing and targets."""
+
+import json
+from pathlib import Path
+
+import pytest
+
+from smartrotor.errors import ConfigError
+from smartrotor.records import campaign as cp
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def test_package_schemas_equal_workflow_copies():
+    for name in ("campaign", "runsheet"):
+        pkg = json.loads((ROOT / "smartrotor/data/schemas" / f"{name}.schema.json").read_text())
+        wf = json.loads((ROOT / "workflow/schemas" / f"{name}.schema.json").read_text())
+        assert pkg == wf
+
+
+def test_bundled_example_is_valid_and_labelled_synthetic():
+    folder = ROOT / "data/raw/example-froude-hover"
+    cfg = cp.load_campaign(folder)
+    assert cfg.synthetic is True
+    assert "SYNTHETIC" in (folder / "campaign.yaml").read_text()
+    rows = cp.read_runsheet(folder)
+    assert {r["test"] for r in rows} == {"response", "ringdown"}
+    size = sum(p.stat().st_size for p in folder.rglob("*") if p.is_file())
+    assert size < 2_000_000
+
+
+@pytest.mark.parametrize("edit,match", [
+    (lambda t: t.replace("facility: hover_stand", "facility: moon"), "facility"),
+    (lambda t: t.replace("Hall: flap", "Hall: flapp"), "channels/Hall"),
+    (lambda t: t.replace("  Drive: drive\n", "  Drive: flap\n"), "mapped twice"),
+    (lambda t: t.replace("polynomial:", "gain: 2\n    polynomial:"), "calibration/flap"),
+    (lambda t: t + "colour: red\n", "colour"),
+])
+def test_campaign_schema_errors_name_the_key(campaign, edit, match):
+    path = campaign / "campaign.yaml"
+    path.write_text(edit(path.read_text()))
+    with pytest.raises(ConfigError, match=match) as exc:
+        cp.load_campaign(campaign)
+    assert "campaign.yaml" in str(exc.value)
+
+
+@pytest.mark.parametrize("old,new,match", [
+    (",response,", ",steady,", "test"),
+    (",95,1,0,false,", ",95,1,0,maybe,", "bearing"),
+    (",900,60,", ",fast,60,", "rpm"),
+])
+def test_runsheet_row_errors(campaign, old, new, match):
+    path = campaign / "runsheet.csv"
+    path.write_text(path.read_text().replace(old, new, 1))
+    with pytest.raises(ConfigError, match=match):
+        cp.read_runsheet(campaign)
+
+
+def test_runsheet_duplicate_run_id(campaign):
+    path = campaign / "runsheet.csv"
+    lines = path.read_text().splitlines()
+    path.write_text("\n".join(lines + [lines[1]]) + "\n")
+    with pytest.raises(ConfigError, match="not unique"):
+        cp.read_runsheet(campaign)
+    assert len(cp.list_runs(campaign)) == len(lines) - 1  # tolerant listing keeps the first
+
+
+def test_response_needs_excitation_frequency(campaign):
+    path = campaign / "runsheet.csv"
+    path.write_text(path.read_text().replace(",900,60,95,", ",900,,95,", 1))
+    with pytest.raises(ConfigError, match="excitation_hz"):
+        cp.read_runsheet(campaign)
+
+
+def test_list_campaigns_and_targets(campaign, tmp_path):
+    raw = campaign.parent
+    (raw / "not-a-campaign").mkdir()
+    assert cp.list_campaigns(raw) == ["camp"]
+    assert cp.campaign_targets(raw, "out") == ["out/camp/test_points.csv",
+                                               "out/camp/ringdowns.csv"]

@@ -1,0 +1,154 @@
+"""Every quality problem, each with a deliberately broken file, through the per-record pipeline.
+
+A fatal problem gives status 'failed' with a message naming file, channel and problem; a
+non-fatal one is flagged and the record processed.  Nothing raises.
+"""
+
+import numpy as np
+import pytest
+
+from smartrotor.records.pipeline import process_run
+from smartrotor.records.readers import read_record
+from smartrotor.records.synthetic import write_record
+
+
+def _channels(path):
+    rec = read_record(path)
+    return {k.rsplit("/", 1)[-1]: v.copy() for k, v in rec.channels.items()}, rec.sample_rate_hz
+
+
+def _run(campaign, tmp_path, run_id):
+    return process_run(campaign, run_id, tmp_path / f"{run_id}.h5", tmp_path / f"{run_id}.json")
+
+
+def _edit_runsheet(campaign, old, new):
+    p = campaign / "runsheet.csv"
+    p.write_text(p.read_text().replace(old, new, 1))
+
+
+def _codes(summary):
+    return [f["code"] for f in summary["quality_flags"]]
+
+
+def test_clean_records_have_no_flags(campaign, tmp_path):
+    for run_id in ("r900-4rev", "r900-1rev", "r2000-10hz", "rd1", "rd2"):
+        s = _run(campaign, tmp_path, run_id)
+        assert s["status"] == "ok", s["error"]
+        assert _codes(s) == []
+
+
+def _break(campaign, name, fn):
+    path = campaign / "records" / name
+    ch, fs = _channels(path)
+    ch, fs = fn(ch, fs)
+    path.unlink()
+    write_record(path, ch, fs)
+
+
+@pytest.mark.parametrize("file,run_id,fn,code,channel", [
+    ("a.tdms", "r900-4rev", lambda c, fs: ({k: v for k, v in c.items() if k != "Hall"}, fs),
+     "missing_channel", "Hall"),
+    ("c.csv", "r2000-10hz", lambda c, fs: ({**c, "Hall": np.where(np.arange(c["Hall"].size) == 50,
+                                                               np.nan, c["Hall"])}, fs),
+     "nonfinite", "Hall"),
+    ("a.tdms", "r900-4rev", lambda c, fs: ({k: v[: int(0.25 * fs)] for k, v in c.items()}, fs),
+     "too_few_revolutions", "OncePerRev"),
+    ("b.lvm", "r900-1rev", lambda c, fs: ({**c, "OncePerRev": 0.01 * np.sin(c["Hall"])}, fs),
+     "pulse_missing", "OncePerRev"),
+])
+def test_fatal_problems(campaign, tmp_path, file, run_id, fn, code, channel):
+    _break(campaign, file, fn)
+    s = _run(campaign, tmp_path, run_id)
+    assert s["status"] == "failed"
+    assert code in s["error"] and channel in s["error"] and file in s["error"]
+    assert code in _codes(s)
+    assert (tmp_path / f"{run_id}.h5").is_file()
+
+
+def test_irregular_pulse_missing_pulses(campaign, tmp_path):
+    def drop(c, fs):
+        p = c["OncePerRev"].copy()
+        n = p.size
+        p[int(0.3 * n):int(0.3 * n) + int(0.15 * fs)] = 0.0  # two pulses lost
+        return {**c, "OncePerRev": p}, fs
+
+    _break(campaign, "a.tdms", drop)
+    s = _run(campaign, tmp_path, "r900-4rev")
+    assert s["status"] == "failed" and "pulse_irregular" in s["error"]
+
+
+def test_extra_channel_flagged_not_fatal(campaign, tmp_path):
+    _break(campaign, "b.lvm", lambda c, fs: ({**c, "Spare": np.zeros_like(c["Hall"])}, fs))
+    s = _run(campaign, tmp_path, "r900-1rev")
+    assert s["status"] == "ok" and _codes(s) == ["extra_channel"]
+
+
+def test_clipping_at_adc_rail(campaign, tmp_path):
+    def clip(c, fs):
+        h = c["Hall"].copy()
+        h[::50] = 10.0  # 2 % of samples at the +10 V rail of campaign.yaml adc_range
+        return {**c, "Hall": h}, fs
+
+    _break(campaign, "a.tdms", clip)
+    s = _run(campaign, tmp_path, "r900-4rev")
+    assert "clipping" in _codes(s) and s["status"] == "ok"
+
+
+def test_flat_top_without_rails(campaign, tmp_path):
+    def clip(c, fs):
+        b = c["Bal1"]
+        return {**c, "Bal1": np.minimum(b, np.percentile(b, 90))}, fs
+
+    _break(campaign, "a.tdms", clip)
+    s = _run(campaign, tmp_path, "r900-4rev")
+    assert "clipping" in _codes(s)
+
+
+def test_sample_rate_mismatch_between_tdms_channels(campaign, tmp_path):
+    from nptdms import ChannelObject, TdmsWriter
+
+    path = campaign / "records" / "a.tdms"
+    ch, fs = _channels(path)
+    objs = [ChannelObject("Rotor", k, v, properties={
+        "wf_increment": 1.0 / (fs * (1.1 if k == "Drive" else 1.0)), "unit_string": "V"})
+        for k, v in ch.items()]
+    with TdmsWriter(str(path)) as w:
+        w.write_segment(objs)
+    s = _run(campaign, tmp_path, "r900-4rev")
+    assert s["status"] == "failed" and "sample_rate_mismatch" in s["error"]
+    assert "Drive" in s["error"]
+
+
+def test_sample_rate_irregular_csv_time(campaign, tmp_path):
+    path = campaign / "records" / "c.csv"
+    lines = path.read_text().splitlines()
+    cells = lines[500].split(",")
+    cells[0] = repr(float(cells[0]) + 0.0004)  # one step 40 % long
+    lines[500] = ",".join(cells)
+    path.write_text("\n".join(lines) + "\n")
+    s = _run(campaign, tmp_path, "r2000-10hz")
+    assert s["status"] == "failed" and "sample_rate_mismatch" in s["error"]
+
+
+def test_sample_rate_unlike_campaign(campaign, tmp_path):
+    _break(campaign, "c.csv", lambda c, fs: (c, fs * 1.25))
+    s = _run(campaign, tmp_path, "r2000-10hz")
+    assert "sample_rate_mismatch" in _codes(s)
+
+
+def test_drive_frequency_and_rpm_mismatch(campaign, tmp_path):
+    _edit_runsheet(campaign, "r900-4rev,records/a.tdms,response,f,900,60,",
+                   "r900-4rev,records/a.tdms,response,f,950,61,")
+    s = _run(campaign, tmp_path, "r900-4rev")
+    assert s["status"] == "ok"
+    assert set(_codes(s)) == {"drive_frequency_mismatch", "rpm_mismatch"}
+    assert s["results"]["analysis_frequency_hz"] == pytest.approx(60.0, rel=1e-4)
+
+
+def test_broken_campaign_yaml_and_missing_file(campaign, tmp_path):
+    _edit_runsheet(campaign, "records/c.csv", "records/none.csv")
+    s = _run(campaign, tmp_path, "r2000-10hz")
+    assert s["status"] == "failed" and "none.csv" in s["error"]
+    (campaign / "campaign.yaml").write_text("facility: [\n")
+    s = _run(campaign, tmp_path, "r900-4rev")
+    assert s["status"] == "failed" and "campaign.yaml" in s["error"]
