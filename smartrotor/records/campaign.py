@@ -33,9 +33,8 @@ _FALSE = {"false", "no", "0", "n", "f"}
 @lru_cache(maxsize=4)
 def load_schema(name: str) -> dict[str, Any]:
     """Return a bundled JSON schema (``campaign`` or ``runsheet``)."""
-    text = resources.files("smartrotor").joinpath("data", "schemas", f"{name}.schema.json").read_text(
-        encoding="utf8"
-    )
+    res = resources.files("smartrotor").joinpath("data", "schemas", f"{name}.schema.json")
+    text = res.read_text(encoding="utf8")
     return json.loads(text)
 
 

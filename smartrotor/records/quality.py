@@ -100,7 +100,7 @@ def check_lengths(data: Mapping[str, np.ndarray]) -> list[Flag]:
 
 def check_clipping(values: np.ndarray, channel: str,
                    rails: tuple[float, float] | None = None) -> list[Flag]:
-    """Samples at the ADC rails, or — without known rails — a flat top at the extreme value.
+    """Flag samples at the ADC rails, or — without known rails — a flat top at the extreme.
 
     A channel is clipped if more than 0.2 % of its samples lie within 0.1 % of the range of a
     rail (with ``rails``) or exactly equal its maximum or minimum (without).
@@ -139,7 +139,8 @@ def check_sample_rate(rates: Mapping[str, float], rate: float, time_irregularity
                           " % from the median", True))
     if expected_hz and abs(rate - expected_hz) > SAMPLE_RATE_TOLERANCE * expected_hz:
         flags.append(Flag("sample_rate_mismatch", "*",
-                          f"record sampled at {rate:.6g} Hz, campaign expects {expected_hz:.6g} Hz"))
+                          f"record sampled at {rate:.6g} Hz, campaign expects "
+                          f"{expected_hz:.6g} Hz"))
     return flags
 
 

@@ -153,7 +153,7 @@ def write_record(path: Path, channels: Mapping[str, np.ndarray], fs: float) -> N
 
 
 def campaign_yaml(name: str, fs: float, seed: int) -> str:
-    """The campaign.yaml text of a synthetic campaign."""
+    """Return the campaign.yaml text of a synthetic campaign."""
     return CAMPAIGN_YAML.format(
         name=name, fs=fs, seed=seed, c0=HALL_POLY[0], c1=HALL_POLY[1], c2=HALL_POLY[2],
         gain=DRIVE_GAIN, v0=", ".join(map(str, BALANCE_V0)),

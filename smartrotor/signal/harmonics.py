@@ -85,36 +85,58 @@ def pulse_edges(
     return t0_s + np.asarray(times, dtype=float) / sample_rate_hz
 
 
-def smooth_edges(edges: np.ndarray, window: int = SMOOTH_REVS) -> np.ndarray:
-    """Smooth 1/rev edge times by a local quadratic in the revolution index (Savitzky–Golay).
+def _local_quadratic(e: np.ndarray, w: int) -> np.ndarray:
+    k = np.arange(w) - w // 2
+    pinv = np.linalg.pinv(np.vander(k, 3, increasing=True))  # 3 x w: local quadratic
+    coef = np.lib.stride_tricks.sliding_window_view(e, w) @ pinv.T  # (n-w+1, 3)
+    half = w // 2
+    head = np.vander(np.arange(-half, 0), 3, increasing=True) @ coef[0]
+    tail = np.vander(np.arange(1, half + 1), 3, increasing=True) @ coef[-1]
+    return np.concatenate([head, coef[:, 0], tail])
 
-    Trigger jitter is uncorrelated from one revolution to the next while the rotor speed, held by
-    the rotor's inertia, changes slowly; a quadratic over ``window`` consecutive edges keeps speed
-    drifts and removes most of the jitter (its variance by a factor ≈ 9/(4·window) at the centre).
+
+def smooth_edges(edges: np.ndarray, window: int = SMOOTH_REVS) -> np.ndarray:
+    """Smooth 1/rev edge times against trigger jitter, keeping the rotor's speed changes.
+
+    Trigger jitter is uncorrelated from one revolution to the next while the rotor speed, held
+    by the rotor's inertia, changes slowly.  Two smoothers of edge time against revolution index
+    are compared: a global polynomial of degree 1–3 (degree by the Bayesian information
+    criterion) and a local quadratic over ``window`` edges (Savitzky–Golay).  The global fit,
+    which removes the most jitter, is used unless its residual exceeds the local one's by 25 %
+    (a speed variation no low-order polynomial follows).
 
     Parameters
     ----------
     edges : numpy.ndarray
         Edge times [s].
     window : int
-        Number of edges in the local fit (odd; reduced to the number of edges; < 5 disables).
+        Edges in the local fit (odd; reduced to the number of edges); < 5 disables smoothing.
     """
     e = np.asarray(edges, dtype=float)
+    return _smooth(e, window)[0]
+
+
+def _smooth(e: np.ndarray, window: int) -> tuple[np.ndarray, int]:
+    """Smoothed edges and the global polynomial degree used (0: local quadratic or none)."""
     w = min(int(window), e.size)
     if w % 2 == 0:
         w -= 1
     if w < 5:
-        return e.copy()
-    k = np.arange(w) - w // 2
-    vander = np.vander(k, 3, increasing=True)
-    pinv = np.linalg.pinv(vander)  # 3 x w: coefficients of the local quadratic
-    windows = np.lib.stride_tricks.sliding_window_view(e, w)  # (n-w+1, w)
-    coef = windows @ pinv.T  # (n-w+1, 3)
-    out = coef[:, 0].copy()
-    half = w // 2
-    head = np.vander(np.arange(-half, 0), 3, increasing=True) @ coef[0]
-    tail = np.vander(np.arange(1, half + 1), 3, increasing=True) @ coef[-1]
-    return np.concatenate([head, out, tail])
+        return e.copy(), 0
+    n = e.size
+    x = (np.arange(n) - (n - 1) / 2.0) / max(n - 1, 1)
+    best, best_bic, best_rms, best_deg = e, np.inf, np.inf, 0
+    for deg in range(1, min(3, n - 3) + 1):
+        fit = np.polyval(np.polyfit(x, e, deg), x)
+        rss = float(np.sum((e - fit) ** 2))
+        bic = n * np.log(max(rss / n, 1e-300)) + (deg + 1) * np.log(n)
+        if bic < best_bic:
+            best, best_bic, best_rms, best_deg = fit, bic, np.sqrt(rss / n), deg
+    local = _local_quadratic(e, w)
+    local_rms = float(np.sqrt(np.mean((e - local) ** 2)))
+    if best_rms <= 1.25 * local_rms + 1e-15:
+        return best, best_deg
+    return local, 0
 
 
 def rotor_speed_rpm(edges: np.ndarray) -> float:
@@ -182,6 +204,7 @@ def nrev_harmonics(
     n_max: int = 10,
     t0_s: float = 0.0,
     smooth: int = SMOOTH_REVS,
+    refine_speed: bool = True,
 ) -> NRevHarmonics:
     """Amplitudes and phases of the n/rev harmonics over the whole revolutions of a record.
 
@@ -205,6 +228,11 @@ def nrev_harmonics(
         Time of the first sample [s].
     smooth : int
         Window of :func:`smooth_edges` (< 5 uses the raw edges).
+    refine_speed : bool
+        When the edges fit a constant speed, refine that speed within ±3 standard errors of the
+        pulse estimate by maximising the n/rev power of ``y`` (the pulse alone leaves an
+        azimuth drift of ~2πn·σ_jitter·√(12/K) rad over K revolutions, a few % at 10/rev for
+        0.5 % jitter on 20 revolutions).  The phase reference stays the mean pulse azimuth.
 
     Raises
     ------
@@ -217,7 +245,7 @@ def nrev_harmonics(
         raise InputError("n/rev harmonics need at least two 1/rev pulses (one revolution)")
     if n_max < 1:
         raise InputError(f"n_max must be >= 1, got {n_max}")
-    e = smooth_edges(e_raw, smooth)
+    e, degree = _smooth(e_raw, smooth)
     t = t0_s + np.arange(y.size) / sample_rate_hz
     inside = (t > e[0]) & (t < e[-1])
     if not np.any(inside):
@@ -228,8 +256,10 @@ def nrev_harmonics(
         raise InputError("non-finite samples in the revolutions analysed")
     psi = azimuth(ts, e)
     psi[0], psi[-1] = 0.0, 2.0 * np.pi * (e.size - 1)
-    total = psi[-1]
     n = np.arange(1, n_max + 1)
+    if degree == 1 and refine_speed and e.size >= 5:
+        psi = _refine_constant_speed(ys, psi, e_raw, n)
+    total = psi[-1] - psi[0]
     coeffs = np.array([_trapezoid(ys * np.exp(-1j * k * psi), psi) for k in n]) / total
     mean = _trapezoid(ys, psi).real / total
     return NRevHarmonics(
@@ -240,6 +270,28 @@ def nrev_harmonics(
         mean=mean,
         n_revolutions=int(e.size - 1),
     )
+
+
+def _refine_constant_speed(ys: np.ndarray, psi: np.ndarray, e_raw: np.ndarray,
+                           n: np.ndarray) -> np.ndarray:
+    """Rescale the azimuth about the edges' centroid to maximise the n/rev power of ``ys``."""
+    k = np.arange(e_raw.size)
+    slope, _ = np.polyfit(k, e_raw, 1)
+    resid = e_raw - np.polyval(np.polyfit(k, e_raw, 1), k)
+    se = np.sqrt(np.sum(resid**2) / max(k.size - 2, 1) / np.sum((k - k.mean()) ** 2))
+    rel = 3.0 * se / slope
+    if not np.isfinite(rel) or rel <= 0:
+        return psi
+    centre = 0.5 * (psi[0] + psi[-1])
+    sub = slice(None, None, max(1, psi.size // 20000))
+    yy, pp = ys[sub], psi[sub] - centre
+
+    def neg_power(scale: float) -> float:
+        ph = pp * scale
+        return -float(sum(abs(np.sum(yy * np.exp(-1j * m * ph))) ** 2 for m in n))
+
+    scale = _golden(neg_power, 1.0 - rel, 1.0 + rel, tol=1e-9, max_iter=40)
+    return centre + (psi - centre) * scale
 
 
 def dominant_frequency(

@@ -51,7 +51,8 @@ def _responses(n, exts=("tdms", "lvm", "csv")):
 def test_workflow_50_records(tmp_path):
     project = tmp_path / "proj"
     (project / "config").mkdir(parents=True)
-    (project / "config/config.yaml").write_text("raw_dir: data/raw\nprocessed_dir: data/processed\n")
+    (project / "config/config.yaml").write_text(
+        "raw_dir: data/raw\nprocessed_dir: data/processed\n")
     (project / "Snakefile").write_text(SNAKEFILE)
     raw = project / "data/raw"
     rds = [dict(run_id=f"rd{i}", file=f"records/rd{i}.csv", series="rd", zeta=0.2, fn_hz=70.0)

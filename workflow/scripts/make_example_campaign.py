@@ -17,7 +17,7 @@ ROOT = Path(__file__).resolve().parents[2]
 out = Path(sys.argv[1]) if len(sys.argv) > 1 else ROOT / "data" / "raw" / "example-froude-hover"
 
 responses = []
-for i, (rpm, ext) in enumerate([(300, "tdms"), (600, "lvm"), (900, "csv")]):
+for rpm, ext in [(300, "tdms"), (600, "lvm"), (900, "csv")]:
     responses.append(dict(run_id=f"rpm-{rpm}", file=f"records/rpm_sweep_{rpm}rpm.{ext}",
                           series="rpm-sweep-15Hz", rpm=rpm, excitation_hz=15.0, voltage_rms=95.0))
 for n, ext in zip(range(1, 7), ["tdms", "lvm", "csv", "tdms", "lvm", "csv"], strict=True):
