@@ -72,6 +72,29 @@ def rotor_section(table: Mapping[str, Any]) -> dict[str, Any]:
             "counts": counts}
 
 
+def campaign_summary(processed: str | Path) -> dict[str, Any]:
+    """One line per campaign for the index: records processed, flagged and failed.
+
+    Parameters
+    ----------
+    processed : path-like
+        ``data/processed/<campaign>`` with ``test_points.csv`` and ``ringdowns.csv``.
+    """
+    import pandas as pd
+
+    folder = Path(processed)
+    parts = []
+    for name, label in (("test_points.csv", "response"), ("ringdowns.csv", "ring-down")):
+        path = folder / name
+        if not path.exists():
+            continue
+        table = pd.read_csv(path)
+        status = table["status"] if "status" in table else pd.Series(["ok"] * len(table))
+        failed = int((status == "failed").sum())
+        parts.append(f"{len(table)} {label} records" + (f" ({failed} failed)" if failed else ""))
+    return {"name": folder.name, "href": "", "summary": "; ".join(parts)}
+
+
 def write_index(path: str | Path, rotor_tables: Iterable[Mapping[str, Any]],
                 campaigns: Sequence[Mapping[str, Any]] = (),
                 identified: Sequence[Mapping[str, Any]] = ()) -> Path:

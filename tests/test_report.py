@@ -22,3 +22,15 @@ def test_format_number():
     assert format_number(0.000137160) == "0.0001372"
     assert format_number(2) == "2"
     assert format_number("a<b") == "a&lt;b"
+
+
+def test_campaign_summary_counts_failed_records(tmp_path):
+    from smartrotor.report import campaign_summary
+
+    folder = tmp_path / "camp"
+    folder.mkdir()
+    (folder / "test_points.csv").write_text("run_id,status\na,ok\nb,failed\nc,ok\n")
+    (folder / "ringdowns.csv").write_text("run_id,status\nr1,ok\n")
+    summary = campaign_summary(folder)
+    assert summary["name"] == "camp"
+    assert summary["summary"] == "3 response records (1 failed); 1 ring-down records"

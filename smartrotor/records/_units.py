@@ -1,12 +1,11 @@
-"""Unit conversion of raw-record quantities to SI (a tiny local helper built on pint).
+"""Unit conversion of raw-record quantities to SI.
 
-``smartrotor.units`` did not exist when the records package was written; this module keeps the
-pint registry private to the records package and loads it lazily (pint costs ~0.2 s to import).
+Built on the package-wide registry of :mod:`smartrotor.units` (so ``mil`` is a thousandth of an
+inch here too), plus the unit spellings found in LabVIEW and CSV headers.  The registry is loaded
+lazily: pint costs ~0.2 s to import and the workflow imports this module per job.
 """
 
 from __future__ import annotations
-
-from functools import lru_cache
 
 import numpy as np
 
@@ -35,15 +34,16 @@ _ALIASES: dict[str, str] = {
 }
 
 
-@lru_cache(maxsize=1)
 def _registry():  # noqa: ANN202 - pint type kept private
-    import pint
+    from smartrotor.units import registry
 
-    return pint.UnitRegistry()
+    return registry()
 
 
 def _parse(unit: str):  # noqa: ANN202
-    text = _ALIASES.get(unit.strip(), unit.strip())
+    from smartrotor.units import normalise_unit
+
+    text = _ALIASES.get(unit.strip(), normalise_unit(unit) or "dimensionless")
     try:
         return _registry().Unit(text)
     except Exception as exc:  # pint raises several error types

@@ -1,9 +1,12 @@
 """Snakemake script: write reports/index.html."""
 
 import json
+from pathlib import Path
 
-from smartrotor.report import write_index
+from smartrotor.report import campaign_summary, write_index
 
 smk = snakemake  # noqa: F821  (injected by Snakemake)
 tables = [json.load(open(path, encoding="utf-8")) for path in smk.input.rotors]
-write_index(smk.output[0], tables)
+folders = sorted({Path(p).parent for p in smk.input.campaigns})
+campaigns = [campaign_summary(folder) for folder in folders]
+write_index(smk.output[0], tables, campaigns)
