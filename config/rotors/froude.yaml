@@ -71,7 +71,7 @@ materials:
   pzt5h:
     youngs_modulus: {value: 62, unit: GPa, source: assumed, note: "PZT-5H short-circuit modulus 1/s11E, vendor sheets 61-62 GPa"}
     density: {value: 7800, unit: kg/m**3, source: assumed, note: "PZT-5H vendor data 7500-7800 kg/m^3"}
-    d31: {value: -274, unit: pm/V, source: assumed, note: "PZT-5H small-signal d31 (vendor sheets -274 to -320 pm/V)"}
+    d31: {value: -296, unit: pm/V, source: identified, note: "tuned to C1 (Froude +-10 deg at 0 rpm, 15 Hz, 95 V rms sine): -274 small-signal gave 9.26 deg; within the vendor range -274 to -320 pm/V (d31 rises with drive field)"}
     depoling_field: {value: 18.667, unit: V/mil, source: derived, note: "140 V against the polarization on 7.5-mil sheets (sec. V.C)"}
   brass:
     youngs_modulus: {value: 105, unit: GPa, source: assumed, note: "brass 100-110 GPa"}
