@@ -1,0 +1,56 @@
+"""``smartrotor bender``: static force-stroke and first mode of a rotor's piezo bender."""
+
+from __future__ import annotations
+
+import argparse
+import math
+from typing import Any
+
+from smartrotor.cli._common import add_json_flag, finite_float
+from smartrotor.config import load_rotor
+from smartrotor.errors import InputError
+from smartrotor.structure.bender import bender_model, bender_modes, static_performance
+
+_MIL = 2.54e-5  # m
+
+
+def register(subparsers: Any) -> argparse.ArgumentParser:
+    """Add the ``bender`` subcommand."""
+    parser = subparsers.add_parser(
+        "bender", help="bender free stroke, block force, static flap amplitude, first mode",
+        description="Static performance of the rotor's piezo bender at a drive (amplitudes are "
+                    "+- half peak-to-peak); refuses a drive that would depole a sheet.")
+    parser.add_argument("--rotor", required=True, help="froude | mach | path to a rotor YAML file")
+    parser.add_argument("--voltage-rms", type=finite_float, default=None,
+                        help="rms of the input sine S [V] (default: drive.rated_voltage_rms)")
+    parser.add_argument("--ac-bias", type=finite_float, default=None,
+                        help="ac-bias amplification N, 1 = pure sine (default: drive.ac_bias)")
+    add_json_flag(parser)
+    return parser
+
+
+def run(args: argparse.Namespace) -> dict[str, Any]:
+    """Compute the bender figures."""
+    rotor = load_rotor(args.rotor)
+    v = rotor.drive.rated_voltage_rms if args.voltage_rms is None else args.voltage_rms
+    n = rotor.drive.ac_bias if args.ac_bias is None else args.ac_bias
+    if v < 0:
+        raise InputError(f"--voltage-rms must be >= 0 (got {v:g})")
+    if n < 1:
+        raise InputError(f"--ac-bias must be >= 1 (1 = pure sine; got {n:g})")
+    perf = static_performance(rotor, v, n)
+    modes = bender_modes(bender_model(rotor, 0.0, flap_inertia=True), 1)
+    return {
+        "rotor": rotor.name,
+        "voltage_rms_V": v,
+        "ac_bias": n,
+        "linkage_arm_mil": rotor.bender.linkage_arm / _MIL,
+        "free_tip_deflection_mil": perf.free_tip_deflection / _MIL,
+        "block_force_N": perf.block_force,
+        "tip_stiffness_N_per_m": perf.tip_stiffness,
+        "flap_static_amplitude_deg": math.degrees(perf.flap_static_amplitude),
+        "first_mode_hz": float(modes.frequency_hz[0]),
+        "peak_field_against_polarization_V_per_m": perf.peak_field_against_polarization,
+        "peak_field_against_polarization_V_per_mil": perf.peak_field_against_polarization * _MIL,
+        "depoling_field_V_per_mil": perf.depoling_field * _MIL,
+    }
