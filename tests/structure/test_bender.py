@@ -316,7 +316,8 @@ def _bender_yaml(name):
 
 
 @pytest.mark.parametrize("mutate, key", [
-    (lambda d: d["bender"]["layers"][2]["thickness"].update(value=-7.5), "bender.layers[2].thickness"),
+    (lambda d: d["bender"]["layers"][2]["thickness"].update(value=-7.5),
+     "bender.layers[2].thickness"),
     (lambda d: d["bender"].__setitem__("shim_thickness", {**d["bender"]["shim_thickness"],
                                                            "value": -3}), "bender.shim_thickness"),
     (lambda d: d["bender"]["linkage_arm"].update(value=0), "bender.linkage_arm"),
