@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import scipy.linalg
@@ -41,7 +42,7 @@ from numpy.typing import ArrayLike, NDArray
 from smartrotor.config import Rotor, load_rotor
 from smartrotor.errors import InputError
 from smartrotor.structure import drive
-from smartrotor.structure.fem import assemble_beam, gauss_points, hermite_moment_load
+from smartrotor.structure.fem import gauss_points, hermite
 
 Array = NDArray[np.float64]
 
@@ -204,20 +205,23 @@ class BenderProfile:
         idx = np.searchsorted(self.breaks, np.asarray(x, dtype=float), side="right") - 1
         return np.clip(idx, 0, len(self.sections) - 1)
 
+    @cached_property
+    def _per_width(self) -> Array:
+        """Per-width EI, m, M_a(S1), M_a(S2) of each segment, shape (4, n_seg)."""
+        return np.array([[s.bending_stiffness, s.mass, *s.actuation_moment]
+                         for s in self.sections]).T
+
     def stiffness(self, x: ArrayLike) -> Array:
         """Bending stiffness EI_TOT(x) [N m^2]."""
-        per_w = np.array([s.bending_stiffness for s in self.sections])
-        return per_w[self._segment(x)] * self.width(x)
+        return self._per_width[0][self._segment(x)] * self.width(x)
 
     def mass(self, x: ArrayLike) -> Array:
         """Mass per unit length m(x) [kg/m]."""
-        per_w = np.array([s.mass for s in self.sections])
-        return per_w[self._segment(x)] * self.width(x)
+        return self._per_width[1][self._segment(x)] * self.width(x)
 
     def actuation_moment(self, x: ArrayLike, signal: int) -> Array:
         """Actuation moment M_a(x) per volt of S1 (``signal=0``) or S2 (``signal=1``) [N m/V]."""
-        per_w = np.array([s.actuation_moment[signal] for s in self.sections])
-        return per_w[self._segment(x)] * self.width(x)
+        return self._per_width[2 + signal][self._segment(x)] * self.width(x)
 
     def tension(self, x: ArrayLike, omega: float, root_offset: float) -> Array:
         """Centrifugal tension T_CF(x) of the bender (paper eq. 17) [N].
@@ -415,6 +419,37 @@ class BenderModel:
         return self.elastic_stiffness + omega**2 * self.centrifugal_stiffness
 
 
+def _assemble(nodes: Array, prof: BenderProfile, root_offset: float,
+              npts: int = 6) -> tuple[Array, Array, Array, Array]:
+    """Assemble K_elastic, K_centrifugal (per Omega^2), M and the piezo loads on a mesh.
+
+    The same element integrals as :func:`smartrotor.structure.fem.bending_element` and
+    :func:`~smartrotor.structure.fem.hermite_moment_load` (Hermite cubics, Gauss-Legendre),
+    evaluated for all elements at once.
+    """
+    ne = len(nodes) - 1
+    le = np.diff(nodes)[:, None]
+    xi, w = gauss_points(npts)
+    xq = nodes[:-1, None] + le * xi
+    n, dn, d2n = hermite(np.broadcast_to(xi, xq.shape), le)
+    wt = w * le
+    ke = np.einsum("eq,eqi,eqj->eij", wt * prof.stiffness(xq), d2n, d2n)
+    kg = np.einsum("eq,eqi,eqj->eij", wt * prof.tension(xq, 1.0, root_offset), dn, dn)
+    me = np.einsum("eq,eqi,eqj->eij", wt * prof.mass(xq), n, n)
+    moments = np.stack([prof.actuation_moment(xq, 0), prof.actuation_moment(xq, 1)])
+    pe = np.einsum("seq,eqi->sei", wt * moments, d2n)
+    ndof = 2 * (ne + 1)
+    k_glob, g_glob, m_glob = np.zeros((3, ndof, ndof))
+    p_glob = np.zeros((2, ndof))
+    for e in range(ne):
+        idx = slice(2 * e, 2 * e + 4)
+        k_glob[idx, idx] += ke[e]
+        g_glob[idx, idx] += kg[e]
+        m_glob[idx, idx] += me[e]
+        p_glob[:, idx] += pe[:, e]
+    return k_glob, g_glob, m_glob, p_glob
+
+
 def bender_model(rotor: Rotor | str, omega: float = 0.0, n_elements: int | None = None,
                  flap_inertia: bool = True, conforming: bool = True,
                  profile: BenderProfile | None = None) -> BenderModel:
@@ -447,15 +482,8 @@ def bender_model(rotor: Rotor | str, omega: float = 0.0, n_elements: int | None 
     n = rotor.analysis.n_bender_elements if n_elements is None else n_elements
     nodes = bender_mesh(prof.breaks, n, conforming)
     x0 = rotor.bender.root_aft_of_elastic_axis
-    k_e, m_g = assemble_beam(nodes, prof.stiffness, prof.mass)
-    zero = lambda x: np.zeros_like(np.asarray(x, dtype=float))  # noqa: E731
-    k_g, _ = assemble_beam(nodes, zero, zero, lambda x: prof.tension(x, 1.0, x0))
+    k_e, k_g, m_g, p = _assemble(nodes, prof, x0)
     ndof = 2 * len(nodes)
-    p = np.zeros((2, ndof))
-    for j in range(2):
-        for e in range(len(nodes) - 1):
-            p[j, 2 * e:2 * e + 4] += hermite_moment_load(
-                nodes[e], nodes[e + 1], lambda x, j=j: prof.actuation_moment(x, j))
     free = slice(2, ndof)
     k_e, k_g, m_g, p = k_e[free, free], k_g[free, free], m_g[free, free], p[:, free]
     tip = np.zeros(ndof - 2)

@@ -340,3 +340,22 @@ def test_bad_laminate_arguments():
         bm.laminate_section(1e-4, 1e11, 8500, [-1e-4], 6e10, 7800, -3e-10, [1], [0])
     with pytest.raises(InputError):
         bm.bender_mesh([0, 1], 0)
+
+
+def test_vectorised_assembly_equals_fem_building_blocks(mach):
+    """bender_model's one-pass assembly against fem.assemble_beam / fem.hermite_moment_load."""
+    from smartrotor.structure.fem import assemble_beam, hermite_moment_load
+    prof = bm.bender_profile(mach)
+    x0 = mach.bender.root_aft_of_elastic_axis
+    model = bm.bender_model(mach, omega=150.0, flap_inertia=False, conforming=False,
+                            n_elements=7)
+    nodes = model.nodes
+    k, m = assemble_beam(nodes, prof.stiffness, prof.mass, lambda x: prof.tension(x, 150.0, x0))
+    p = np.zeros((2, len(k)))
+    for j in range(2):
+        for e in range(len(nodes) - 1):
+            p[j, 2 * e:2 * e + 4] += hermite_moment_load(
+                nodes[e], nodes[e + 1], lambda x, j=j: prof.actuation_moment(x, j))
+    np.testing.assert_allclose(model.stiffness, k[2:, 2:], rtol=1e-12, atol=1e-12 * abs(k).max())
+    np.testing.assert_allclose(model.mass, m[2:, 2:], rtol=1e-12, atol=1e-12 * abs(m).max())
+    np.testing.assert_allclose(model.piezo_load, p[:, 2:], rtol=1e-12, atol=1e-15)
