@@ -17,7 +17,8 @@ bender tip with ``F = h / d`` in the sense of w (see ``smartrotor.structure.bend
   with ``x_h`` the hinge's and ``D = x_h + x_cg`` the c.g.'s chordwise distance from the feathering
   axis and ``I_cg = I_delta - M x_cg^2`` the flap's own inertia about its c.g.  The paper's eq. 26
   keeps ``M D x_cg`` only (a point-mass flap); the ``I_cg Omega^2`` term is included by default
-  (``include_own_inertia``) and is about 5 % of the total for the configured flaps.
+  (``include_own_inertia``): 5 % of the total for the Froude flap, 19 % for the Mach flap
+  (whose c.g. is close to the hinge).
 - Friction (eq. 27): the radial centrifugal force ``M Omega^2 R`` presses the flap's hinge-tube
   end face (annulus r1..r2) on the blade, uniformly; the Coulomb shear ``mu p`` at radius r gives
   ``|h_f| = mu M Omega^2 R (2/3)(r2^3 - r1^3)/(r2^2 - r1^2)``, opposing the flap rate.  With the
