@@ -16,13 +16,15 @@ With ``L``, ``L'`` the global time basis, ``Mt = int L L``, ``Dt = int L L'``, `
 
     J = St (x) [[-M, 0], [0, 0]] + Dt (x) [[C, 0], [-Bv, I]] + Mt (x) [[K, -G], [-Bq, -A]]
 
-solved with a sparse LU.  Coulomb friction is solved as the nonlinearity it is: Newton iterations on
-the whole periodic solution, started from the describing-function (equivalent viscous) solution,
-with continuation on the regularisation width of ``sgn``.
+solved with a sparse LU.  Coulomb friction is solved as the nonlinearity it is: the linear
+periodic response is condensed onto the rubbing rates at ``order`` Gauss points per element (as
+many as the rate polynomial has coefficients, so sticking is well posed), and the regularised
+Coulomb law there is solved by Newton iterations with continuation on the regularisation.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import warnings
 from dataclasses import dataclass
 from functools import lru_cache
@@ -33,7 +35,7 @@ import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
 
 from smartrotor.errors import InputError
-from smartrotor.solve.system import PeriodicSystem, friction_force
+from smartrotor.solve.system import PeriodicSystem
 
 Array = NDArray[np.float64]
 
@@ -230,35 +232,99 @@ def _load_vector(system: PeriodicSystem, mesh: TimeMesh) -> Array:
     return b.ravel()
 
 
-def _friction_terms(system: PeriodicSystem, mesh: TimeMesh, y: Array, eps: Array):
-    """Residual contribution ``+int L N`` (moved to the left: -(-N)) and its sparse Jacobian."""
+def _friction_operators(system: PeriodicSystem, mesh: TimeMesh) -> tuple[sp.csc_matrix,
+                                                                           sp.csr_matrix]:
+    """Load and rate operators of the friction terms at the Gauss points.
+
+    ``P`` (size x k*Ng): generalised load of unit friction moments ``phi`` at the Gauss points
+    (``N = -s phi``, so the FET equations read ``J Y = b - P phi``); ``D`` (k*Ng x size): the
+    rubbing rates ``s . q'`` at the Gauss points from the nodal unknowns.
+    """
     n, m = system.n, system.m
     nt = n + m
     _, w, L, dL = mesh.quadrature()
     conn = mesh.connectivity()
-    q = y.reshape(mesh.n_nodes, nt)[:, :n]
-    qdot = np.einsum("ga,ean->egn", dL, q[conn])
-    ne, ng = qdot.shape[:2]
-    force, jac = friction_force(system, qdot.reshape(-1, n), eps)
-    force = force.reshape(ne, ng, n)
-    jac = jac.reshape(ne, ng, n, n)
-    r = np.zeros((mesh.n_nodes, nt))
-    # the equation is ... - f - N = 0, so N enters the residual with a minus sign
-    np.add.at(r, (conn, slice(0, n)), -np.einsum("g,ga,egn->ean", w, L, force))
-    blocks = -np.einsum("g,ga,egij,gb->eaibj", w, L, jac, dL)  # (e, a, i, b, j)
-    p1 = mesh.order + 1
-    rows = (conn[:, :, None, None, None] * nt + np.arange(n)[None, None, :, None, None])
-    cols = (conn[:, None, None, :, None] * nt + np.arange(n)[None, None, None, None, :])
-    rows = np.broadcast_to(rows, (ne, p1, n, p1, n)).ravel()
-    cols = np.broadcast_to(cols, (ne, p1, n, p1, n)).ravel()
+    ne, p1 = conn.shape
+    ng = len(w)
     size = mesh.n_nodes * nt
-    jmat = sp.csc_matrix((blocks.ravel(), (rows, cols)), shape=(size, size))
-    return r.ravel(), jmat
+    rows_p, cols_p, vals_p = [], [], []
+    rows_d, cols_d, vals_d = [], [], []
+    shape3 = (ne, ng, p1)
+    for k, fr in enumerate(system.friction):
+        s = np.asarray(fr.selector, dtype=float)
+        col = k * ne * ng + np.arange(ne)[:, None] * ng + np.arange(ng)[None, :]   # (e, g)
+        col3 = np.broadcast_to(col[:, :, None], shape3).ravel()
+        for i in np.flatnonzero(s):
+            y_index = np.broadcast_to((conn * nt + i)[:, None, :], shape3).ravel()
+            rows_p.append(y_index)
+            cols_p.append(col3)
+            vals_p.append(np.broadcast_to((w[:, None] * L * s[i])[None], shape3).ravel())
+            rows_d.append(col3)
+            cols_d.append(y_index)
+            vals_d.append(np.broadcast_to((dL * s[i])[None], shape3).ravel())
+    kg = len(system.friction) * ne * ng
+    p_op = sp.csc_matrix((np.concatenate(vals_p), (np.concatenate(rows_p),
+                                                   np.concatenate(cols_p))), shape=(size, kg))
+    d_op = sp.csr_matrix((np.concatenate(vals_d), (np.concatenate(rows_d),
+                                                   np.concatenate(cols_d))), shape=(kg, size))
+    return p_op, d_op
+
+
+def _solve_friction(v_lin: Array, h: Array, magnitude: Array, eps_relative: float,
+                    tol: float = 1e-9, max_iter: int = 60) -> tuple[Array, float, bool, int,
+                                                                   float]:
+    """Coulomb friction at the Gauss points: ``phi = |h_f| sgn(v)``, ``v = v_lin - H phi``.
+
+    The friction moments ``phi`` and the rubbing rates ``v`` at the Gauss points are linked by the
+    linear periodic response (``H``: rates per unit friction moment, from the FET operator), so
+    the nonlinear problem is only as large as the number of Gauss points.  ``sgn`` is regularised
+    as ``tanh(v / eps)`` and the equations ``phi - |h_f| tanh((v_lin - H phi)/eps) = 0`` are
+    solved by damped Newton iterations (written in ``phi``, which stays bounded where the flap
+    sticks), with continuation: ``eps`` starts at 0.3 of the frictionless peak rate and shrinks
+    tenfold per stage down to ``eps_relative`` times the peak sliding rate of the solution.
+
+    Returns
+    -------
+    phi, eps, converged, iterations, residual
+        ``residual`` is the largest ``|g|/|h_f|`` of the last Newton iterate.
+    """
+    phi = np.zeros_like(v_lin)
+    peak = max(float(np.max(np.abs(v_lin))), 1e-300)
+    floor = 1e-12 * peak
+    iterations = 0
+    eps = 0.3 * peak
+    while True:
+        converged = False
+        res = np.inf
+        for _ in range(max_iter):
+            th = np.tanh((v_lin - h @ phi) / eps)
+            g = phi - magnitude * th
+            res = float(np.max(np.abs(g) / magnitude))
+            if res < tol:
+                converged = True
+                break
+            jac = h * (magnitude * (1.0 - th**2) / eps)[:, None]
+            jac[np.diag_indices_from(jac)] += 1.0
+            step = np.linalg.solve(jac, -g)
+            t = 1.0
+            while True:
+                trial = phi + t * step
+                gt = trial - magnitude * np.tanh((v_lin - h @ trial) / eps)
+                if np.max(np.abs(gt) / magnitude) < res * (1 - 1e-4 * t) or t < 1e-8:
+                    break
+                t *= 0.5
+            phi = trial
+            iterations += 1
+        if not converged:
+            return phi, eps, False, iterations, res
+        rate = max(float(np.max(np.abs(v_lin - h @ phi))), floor)
+        if eps <= eps_relative * rate * (1 + 1e-6) or rate <= 10 * floor:
+            return phi, eps, True, iterations, res
+        eps = max(min(0.1 * eps, 0.3 * rate), eps_relative * rate)
 
 
 def solve_fet(system: PeriodicSystem, n_elements: int = 8, order: int = 5,
-              n_gauss: int | None = None, tol: float = 1e-10, max_iter: int = 60,
-              eps_relative: float = 1e-3) -> PeriodicSolution:
+              n_gauss: int | None = None, eps_relative: float = 1e-3) -> PeriodicSolution:
     """Periodic response of ``system`` by finite elements in time.
 
     Parameters
@@ -271,96 +337,46 @@ def solve_fet(system: PeriodicSystem, n_elements: int = 8, order: int = 5,
         Order of the Lagrange basis (paper: 5).
     n_gauss : int, optional
         Gauss points per element (default ``order + 5``, at least 10; friction is not polynomial).
-    tol : float
-        Relative residual of the Newton iterations.
-    max_iter : int
-        Newton iterations per continuation step.
     eps_relative : float
-        Final regularisation width of ``sgn`` relative to the peak sliding rate of the
-        describing-function solution.
+        Final regularisation width of ``sgn`` relative to the peak sliding rate (see
+        :func:`_solve_friction`); the width used is returned as
+        ``PeriodicSolution.friction_eps`` so the time-marching reference solves the same
+        equations.
 
     Returns
     -------
     PeriodicSolution
-        ``converged`` is False (with a warning) if Newton did not reach ``tol``.
+        ``converged`` is False (with a warning) if the friction iteration failed.
     """
     if n_elements < 1 or order < 1:
         raise InputError("n_elements and order must be >= 1")
     mesh = TimeMesh(system.period, n_elements, order, n_gauss or max(10, order + 5))
     n, m = system.n, system.m
     b = _load_vector(system, mesh)
+    if any(fr.magnitude <= 0 for fr in system.friction):
+        system = dataclasses.replace(system, friction=tuple(fr for fr in system.friction
+                                                            if fr.magnitude > 0))
     if not system.friction:
         y = spla.splu(_linear_operator(system, mesh)).solve(b)
         return _solution(mesh, y, n, m, True, 0, 0.0)
 
-    omega = 2 * np.pi / system.period
-    amp = _describing_function_amplitudes(system, mesh, b)
-    y = spla.splu(_linear_operator(system, mesh, _equivalent_damping(system, omega, amp))).solve(b)
-    rate = omega * amp
-    j_lin = _linear_operator(system, mesh)
-    norm_b = max(np.linalg.norm(b), 1e-300)
-    iterations = 0
-    converged = False
-    res = np.inf
-    for factor in (1e-1, 3e-2, 1e-2, 3e-3, eps_relative):
-        if factor < eps_relative:
-            continue
-        eps = np.maximum(rate * factor, 1e-12)
-        converged = False
-        for _ in range(max_iter):
-            r_nl, j_nl = _friction_terms(system, mesh, y, eps)
-            r = j_lin @ y + r_nl - b
-            res = np.linalg.norm(r) / norm_b
-            if res < tol:
-                converged = True
-                break
-            dy = spla.splu((j_lin + j_nl).tocsc()).solve(-r)
-            # damped Newton: halve the step until the residual decreases
-            step = 1.0
-            for _ in range(20):
-                y_try = y + step * dy
-                r_try = j_lin @ y_try + _friction_terms(system, mesh, y_try, eps)[0] - b
-                if np.linalg.norm(r_try) < np.linalg.norm(r) * (1 - 1e-4 * step):
-                    break
-                step *= 0.5
-            y = y_try
-            iterations += 1
-        if factor == eps_relative:
-            break
+    lu = spla.splu(_linear_operator(system, mesh))
+    y_lin = lu.solve(b)
+    # friction at `order` Gauss points per element: the rate has `order` coefficients there
+    fmesh = TimeMesh(mesh.period, mesh.n_elements, mesh.order, mesh.order)
+    p_op, d_op = _friction_operators(system, fmesh)
+    response = lu.solve(p_op.toarray())                     # J^-1 P
+    v_lin = d_op @ y_lin
+    h = np.asarray(d_op @ response)                         # rates per unit friction moment
+    ng = fmesh.n_elements * fmesh.n_gauss
+    magnitude = np.repeat([fr.magnitude for fr in system.friction], ng)
+    phi, eps, converged, iterations, res = _solve_friction(v_lin, h, magnitude, eps_relative)
+    y = y_lin - response @ phi
     if not converged:
-        warnings.warn(f"FET Newton iterations did not converge (residual {res:.2e})",
+        warnings.warn(f"FET friction iterations did not converge (residual {res:.2e})",
                       RuntimeWarning, stacklevel=2)
-    return _solution(mesh, y, n, m, converged, iterations, float(res), eps)
-
-
-def _equivalent_damping(system: PeriodicSystem, omega: float, amp: Array) -> Array:
-    """Return the describing-function damping of Coulomb friction, ``4h/(pi omega A)``."""
-    extra = np.zeros((system.n, system.n))
-    for fr, a in zip(system.friction, amp, strict=True):
-        s = np.asarray(fr.selector, dtype=float)
-        extra += 4 * fr.magnitude / (np.pi * omega * a) * np.outer(s, s)
-    return extra
-
-
-def _describing_function_amplitudes(system: PeriodicSystem, mesh: TimeMesh, b: Array,
-                                    n_iter: int = 50) -> Array:
-    """Fixed-point iteration on the equivalent-viscous amplitudes of the rubbing coordinates."""
-    n, m = system.n, system.m
-    omega = 2 * np.pi / system.period
-    sel = np.array([np.asarray(fr.selector, dtype=float) for fr in system.friction])
-    y = spla.splu(_linear_operator(system, mesh)).solve(b)
-    amp = np.maximum(np.abs(sel @ _solution(mesh, y, n, m, True, 0, 0.0).harmonic("q", 1)),
-                     1e-12)
-    for _ in range(n_iter):
-        extra = _equivalent_damping(system, omega, amp)
-        y = spla.splu(_linear_operator(system, mesh, extra)).solve(b)
-        new = np.abs(sel @ _solution(mesh, y, n, m, True, 0, 0.0).harmonic("q", 1))
-        # below the break-away amplitude the describing function has no solution: keep a floor
-        new = np.maximum(new, 1e-6 * amp.max())
-        if np.all(np.abs(new - amp) <= 1e-4 * amp):
-            return new
-        amp = np.sqrt(amp * new)
-    return amp
+    eps_terms = np.full(len(system.friction), eps)
+    return _solution(mesh, y, n, m, converged, iterations, float(res), eps_terms)
 
 
 def _solution(mesh: TimeMesh, y: Array, n: int, m: int, converged: bool, iterations: int,
@@ -394,7 +410,7 @@ def solve_periodic(system: PeriodicSystem, n_elements: int = 8, order: int = 5,
         Passed to :func:`solve_fet`.
     """
     sol = solve_fet(system, n_elements, order, **kwargs)
-    if not system.friction:
+    if not any(fr.magnitude > 0 for fr in system.friction):
         return sol
     sel = np.array([np.asarray(fr.selector, dtype=float) for fr in system.friction])
     ne = n_elements
