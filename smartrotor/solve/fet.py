@@ -30,6 +30,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
+import scipy.linalg
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
@@ -201,14 +202,13 @@ class PeriodicSolution:
         return scale * np.einsum("g,eg,egm->m", w, phase, y)
 
 
-def _linear_operator(system: PeriodicSystem, mesh: TimeMesh, extra_c: Array | None = None):
+def _system_blocks(system: PeriodicSystem) -> tuple[Array, Array, Array]:
+    """Return the (n+m)-square blocks multiplying ``int L'L'``, ``int L L'`` and ``int L L``."""
     n, m = system.n, system.m
-    mt, dt, st = mesh.scalar_matrices
-    c = system.C if extra_c is None else system.C + extra_c
     s_sys = np.zeros((n + m, n + m))
     s_sys[:n, :n] = -system.M
     d_sys = np.zeros_like(s_sys)
-    d_sys[:n, :n] = c
+    d_sys[:n, :n] = system.C
     d_sys[n:, :n] = -system.Bv
     d_sys[n:, n:] = np.eye(m)
     m_sys = np.zeros_like(s_sys)
@@ -216,7 +216,61 @@ def _linear_operator(system: PeriodicSystem, mesh: TimeMesh, extra_c: Array | No
     m_sys[:n, n:] = -system.G
     m_sys[n:, :n] = -system.Bq
     m_sys[n:, n:] = -system.A
+    return s_sys, d_sys, m_sys
+
+
+def _linear_operator(system: PeriodicSystem, mesh: TimeMesh) -> sp.csc_matrix:
+    """Global FET matrix J (sparse), ``J Y = b``; used for checks and residuals."""
+    mt, dt, st = mesh.scalar_matrices
+    s_sys, d_sys, m_sys = _system_blocks(system)
     return (sp.kron(st, s_sys) + sp.kron(dt, d_sys) + sp.kron(mt, m_sys)).tocsc()
+
+
+class CirculantSolver:
+    """Solve the FET equations ``J Y = b`` by the block-circulant structure of J.
+
+    On a uniform periodic time mesh every element is the same, so J is block circulant over the
+    *cells* (the ``order`` nodes an element owns; its last node belongs to the next cell).  A
+    discrete Fourier transform over the cells splits J into ``n_elements`` independent dense
+    systems of size ``order * (n + m)``; only half of them are solved (the others are complex
+    conjugates).  The cost grows linearly with the number of elements instead of with the fill-in
+    of a sparse LU of the periodic band.
+    """
+
+    def __init__(self, system: PeriodicSystem, mesh: TimeMesh) -> None:
+        if mesh.n_elements < 3:
+            raise InputError("the circulant solver needs at least 3 time elements")
+        self.mesh = mesh
+        self.nt = system.n + system.m
+        p, ne = mesh.order, mesh.n_elements
+        self.ne = ne
+        self.block = p * self.nt
+        mats = mesh.scalar_matrices                      # Mt, Dt, St
+        blocks = _system_blocks(system)                  # for St, Dt, Mt respectively
+        n_nodes = mesh.n_nodes
+        kmax = ne // 2 + 1
+        self.lu = []
+        for k in range(kmax):
+            z = np.exp(2j * np.pi * k / ne)
+            jk = np.zeros((self.block, self.block), dtype=complex)
+            for scalar, sysm in zip((mats[2], mats[1], mats[0]), blocks, strict=True):
+                t = scalar.tocsr()
+                t0 = t[0:p, 0:p].toarray()
+                t_next = t[0:p, p:2 * p].toarray()
+                t_prev = t[0:p, n_nodes - p:n_nodes].toarray()
+                jk += np.kron(t0 + t_next * z + t_prev / z, sysm)
+            self.lu.append(scipy.linalg.lu_factor(jk))
+
+    def solve(self, b: Array) -> Array:
+        """Solve for one right-hand side (size,) or several (size, r)."""
+        vector = b.ndim == 1
+        rhs = b.reshape(self.ne, self.block, -1)
+        bh = np.fft.rfft(rhs, axis=0)
+        out = np.empty_like(bh)
+        for k, lu in enumerate(self.lu):
+            out[k] = scipy.linalg.lu_solve(lu, bh[k])
+        y = np.fft.irfft(out, n=self.ne, axis=0).reshape(b.shape[0], -1)
+        return y[:, 0] if vector else y
 
 
 def _load_vector(system: PeriodicSystem, mesh: TimeMesh) -> Array:
@@ -356,12 +410,12 @@ def solve_fet(system: PeriodicSystem, n_elements: int = 8, order: int = 5,
     if any(fr.magnitude <= 0 for fr in system.friction):
         system = dataclasses.replace(system, friction=tuple(fr for fr in system.friction
                                                             if fr.magnitude > 0))
-    if not system.friction:
-        y = spla.splu(_linear_operator(system, mesh)).solve(b)
-        return _solution(mesh, y, n, m, True, 0, 0.0)
-
-    lu = spla.splu(_linear_operator(system, mesh))
+    lu = CirculantSolver(system, mesh) if n_elements > 2 else spla.splu(
+        _linear_operator(system, mesh))
     y_lin = lu.solve(b)
+    if not system.friction:
+        return _solution(mesh, y_lin, n, m, True, 0, 0.0)
+
     # friction at `order` Gauss points per element: the rate has `order` coefficients there
     fmesh = TimeMesh(mesh.period, mesh.n_elements, mesh.order, mesh.order)
     p_op, d_op = _friction_operators(system, fmesh)

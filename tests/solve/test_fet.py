@@ -112,3 +112,18 @@ def test_linear_fet_matches_marching_with_states():
     march = solve_marching(system)
     h_fet, h_m = fet.harmonic("q", 1), march.harmonic("q", 1)
     assert np.max(np.abs(h_fet - h_m)) / np.max(np.abs(h_m)) < 1e-4
+
+
+def test_circulant_solver_equals_sparse_lu():
+    # the block-circulant Fourier solution is an exact rewrite of the global FET system
+    import scipy.sparse.linalg as spla
+
+    from smartrotor.solve.fet import CirculantSolver, TimeMesh, _linear_operator, _load_vector
+
+    system, _, _ = random_linear_system(np.random.default_rng(11))
+    for ne in (3, 4, 7, 8):
+        mesh = TimeMesh(system.period, ne, 5, 10)
+        b = _load_vector(system, mesh)
+        y_ref = spla.splu(_linear_operator(system, mesh)).solve(b)
+        y = CirculantSolver(system, mesh).solve(b)
+        assert np.max(np.abs(y - y_ref)) < 1e-10 * np.max(np.abs(y_ref))
