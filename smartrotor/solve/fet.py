@@ -226,6 +226,28 @@ def _linear_operator(system: PeriodicSystem, mesh: TimeMesh) -> sp.csc_matrix:
     return (sp.kron(st, s_sys) + sp.kron(dt, d_sys) + sp.kron(mt, m_sys)).tocsc()
 
 
+@lru_cache(maxsize=32)
+def _cell_blocks(period: float, n_el: int, order: int, n_gauss: int):
+    """Cell-to-cell blocks (same, next, previous cell) of ``St``, ``Dt``, ``Mt``.
+
+    Cell e owns nodes 0..p-1 of element e; node p of element e is node 0 of cell e+1.
+    """
+    mesh = TimeMesh(period, n_el, order, n_gauss)
+    _, w, L, dL = mesh.quadrature()
+    p = order
+    out = []
+    for a, b in ((dL, dL), (L, dL), (L, L)):
+        e = np.einsum("g,ga,gb->ab", w, a, b)
+        t0 = e[:p, :p].copy()
+        t0[0, 0] += e[p, p]
+        t_next = np.zeros((p, p))
+        t_next[:, 0] = e[:p, p]
+        t_prev = np.zeros((p, p))
+        t_prev[0, :] = e[p, :p]
+        out.append((t0, t_next, t_prev))
+    return tuple(out)
+
+
 class CirculantSolver:
     """Solve the FET equations ``J Y = b`` by the block-circulant structure of J.
 
@@ -245,19 +267,13 @@ class CirculantSolver:
         p, ne = mesh.order, mesh.n_elements
         self.ne = ne
         self.block = p * self.nt
-        mats = mesh.scalar_matrices                      # Mt, Dt, St
-        blocks = _system_blocks(system)                  # for St, Dt, Mt respectively
-        n_nodes = mesh.n_nodes
-        kmax = ne // 2 + 1
+        cells = _cell_blocks(mesh.period, ne, p, mesh.n_gauss)   # St, Dt, Mt: (t0, next, prev)
+        blocks = _system_blocks(system)                          # for St, Dt, Mt respectively
         self.lu = []
-        for k in range(kmax):
+        for k in range(ne // 2 + 1):
             z = np.exp(2j * np.pi * k / ne)
             jk = np.zeros((self.block, self.block), dtype=complex)
-            for scalar, sysm in zip((mats[2], mats[1], mats[0]), blocks, strict=True):
-                t = scalar.tocsr()
-                t0 = t[0:p, 0:p].toarray()
-                t_next = t[0:p, p:2 * p].toarray()
-                t_prev = t[0:p, n_nodes - p:n_nodes].toarray()
+            for (t0, t_next, t_prev), sysm in zip(cells, blocks, strict=True):
                 jk += np.kron(t0 + t_next * z + t_prev / z, sysm)
             self.lu.append(scipy.linalg.lu_factor(jk))
 

@@ -18,12 +18,22 @@ Bathe, K.-J., *Finite Element Procedures*, 1996, sec. 5.4 (beam elements).
 from __future__ import annotations
 
 from collections.abc import Callable
+from functools import lru_cache
 
 import numpy as np
 from numpy.typing import NDArray
 
 Array = NDArray[np.float64]
 Profile = Callable[[Array], Array]
+
+
+@lru_cache(maxsize=32)
+def _gauss_points(n: int) -> tuple[Array, Array]:
+    x, w = np.polynomial.legendre.leggauss(n)
+    xi, wt = 0.5 * (x + 1.0), 0.5 * w
+    xi.flags.writeable = False
+    wt.flags.writeable = False
+    return xi, wt
 
 
 def gauss_points(n: int) -> tuple[Array, Array]:
@@ -39,8 +49,7 @@ def gauss_points(n: int) -> tuple[Array, Array]:
     xi, w : ndarray
         Points in [0, 1] and weights summing to 1.
     """
-    x, w = np.polynomial.legendre.leggauss(n)
-    return 0.5 * (x + 1.0), 0.5 * w
+    return _gauss_points(int(n))
 
 
 def hermite(xi: Array, le: float) -> tuple[Array, Array, Array]:
