@@ -199,6 +199,29 @@ def _bender_rigid_coupling(rotor: Rotor, nodes: Array, prof, npts: int = 6) -> t
     return t1[2:], t2[2:]
 
 
+def actuator_modes(rotor: Rotor, omega: float, profile=None):
+    """Bender-flap modes at a rotor speed, without air loads.
+
+    Bender FE with the flap inertia at the tip, centrifugal stiffening (eq. 17) and the propeller
+    hinge stiffness (eq. 26).
+
+    Returns
+    -------
+    model : BenderModel
+        The bender model (its ``stiffness`` without the propeller term).
+    stiffness : ndarray
+        Stiffness including the propeller hinge stiffness [N/m ...].
+    modes : Modes
+        The ``analysis.n_actuator_modes`` lowest modes (mass-normalised).
+    """
+    prof = bender_profile(rotor) if profile is None else profile
+    bm = bender_model(rotor, omega, flap_inertia=True, profile=prof)
+    g = bm.flap_selector
+    k_a = bm.stiffness + flap_propeller_stiffness(rotor, omega) * np.outer(g, g)
+    na = min(rotor.analysis.n_actuator_modes, bm.n_dof)
+    return bm, k_a, bender_modes(dataclasses.replace(bm, stiffness=k_a), na)
+
+
 def effective_rotor(rotor: Rotor, mu: float | None = None, zeta: float | None = None,
                     linkage_arm: float | None = None, mass_balanced: bool = False) -> Rotor:
     """Apply the per-prediction overrides to a configuration.
@@ -251,11 +274,9 @@ def assemble(rotor: Rotor | str, condition: Condition) -> CoupledModel:
     prof = bender_profile(rotor)
     drive.check_depoling(cond.voltage_rms, cond.ac_bias, prof.layer_thickness, prof.layer_side,
                          prof.layer_signal, prof.layer_depoling_field)
-    bm = bender_model(rotor, omega, flap_inertia=True, profile=prof)
+    bm, k_a, modes_a = actuator_modes(rotor, omega, prof)
     g = bm.flap_selector
-    k_a = bm.stiffness + flap_propeller_stiffness(rotor, omega) * np.outer(g, g)
-    na = min(an.n_actuator_modes, bm.n_dof)
-    modes_a = bender_modes(dataclasses.replace(bm, stiffness=k_a), na)
+    na = len(modes_a.omega)
     phi_a = modes_a.shapes
     r_delta = g @ phi_a                                     # delta = r_delta @ eta_a
 

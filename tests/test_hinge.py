@@ -40,9 +40,10 @@ def test_friction_picks_bearing_or_tubes(mach):
     m = f.mass * omega**2 * mach.flap_radius  # radial centrifugal force [N]
     with_b = hinge.flap_friction_magnitude(mach, omega, bearing=True)
     no_b = hinge.flap_friction_magnitude(mach, omega, bearing=False)
-    # hand: 0.05 * m * (2/3)(3^3 - 1^3)/(3^2 - 1^2) mm; 0.3 * m * (2/3)(1.5^3-0.5^3)/(1.5^2-0.5^2)
-    assert with_b == pytest.approx(0.05 * m * (2 / 3) * 26 / 8 * 1e-3, rel=1e-9)
-    assert no_b == pytest.approx(0.3 * m * (2 / 3) * 3.25 / 2 * 1e-3, rel=1e-9)
+    # hand: mu_b * m * (2/3)(3^3 - 1^3)/(3^2 - 1^2) mm; mu * m * (2/3)(1.5^3-0.5^3)/(1.5^2-0.5^2)
+    mu_b, mu = mach.friction.mu_bearing, mach.friction.mu_no_bearing
+    assert with_b == pytest.approx(mu_b * m * (2 / 3) * 26 / 8 * 1e-3, rel=1e-9)
+    assert no_b == pytest.approx(mu * m * (2 / 3) * 3.25 / 2 * 1e-3, rel=1e-9)
     assert hinge.flap_friction_magnitude(mach, omega) == with_b  # bearing installed by default
     assert hinge.flap_friction_magnitude(mach, 0.0) == 0.0
 

@@ -48,15 +48,15 @@ flap:
   mass: {value: 3.75, unit: g, source: paper, note: "flap weighs 3.75 g, sec. IV"}
   cg_aft_of_hinge: {value: 0.2, unit: in, source: paper, note: "c.g. 0.2 in behind the hinge (not mass balanced), sec. IV"}
   inertia_about_hinge: {value: 1.4e-7, unit: kg*m**2, source: derived, note: "M x_cg^2 = 0.97e-7 plus the flap's own inertia about its c.g. (0.6-in chord, about M c_f^2/18)"}
-  hinge_tube_inner_radius: {value: 0.5, unit: mm, source: assumed, note: "1-mm hinge pin (as the Mach flap shaft, sec. V.D.2)"}
-  hinge_tube_outer_radius: {value: 1.5, unit: mm, source: assumed, note: "outer radius of the rubbing hinge-tube end face"}
+  hinge_tube_inner_radius: {value: 0.25, unit: mm, source: assumed, note: "the flap pivots on a 1-mm pin whose shoulder takes the centrifugal load; contact annulus 0.25-0.5 mm"}
+  hinge_tube_outer_radius: {value: 0.5, unit: mm, source: assumed, note: "1-mm pin (radius 0.5 mm), see hinge_tube_inner_radius"}
   bearing_inner_radius: {value: 1.0, unit: mm, source: paper, note: "F2-6 bearing bore 2 mm (sec. V.D.2); not fitted on the Froude rotor, kept for studies"}
   bearing_outer_radius: {value: 3.0, unit: mm, source: paper, note: "F2-6 bearing OD 6 mm (sec. V.D.2)"}
 
 bender:
   free_length: {value: 1.0, unit: in, source: paper, note: "actuator cantilevered length 1 in, sec. IV.A"}
-  width_root: {value: 0.5, unit: in, source: assumed, note: "uniform 4-layer bender, width fitting the 3-in chord section"}
-  width_tip: {value: 0.5, unit: in, source: assumed, note: "uniform (untapered) bender, sec. II and Fig. 1"}
+  width_root: {value: 1.0, unit: in, source: identified, note: "tuned to C2 (+-4 deg at 900 rpm, 15 Hz): the 0.5-in first guess gave 2.4 deg; width sets stiffness and block force, not free stroke (C1); Mach widths scaled by the same factor 2 to keep C10"}
+  width_tip: {value: 1.0, unit: in, source: identified, note: "uniform bender (Fig. 1), equal to width_root"}
   root_aft_of_elastic_axis: {value: 0.55, unit: in, source: assumed, note: "clamp placed so the 1-in bender ends just ahead of the flap hinge at 0.8c"}
   shim_material: {value: brass, source: paper, note: "brass shim, sec. II"}
   shim_thickness: {value: 5.0, unit: mil, source: assumed, note: "thin brass shim (sec. II: very thin); 4-6 mil typical"}
@@ -84,7 +84,7 @@ drive:
   ac_bias: {value: 1, unit: "", source: paper, note: "pure sine on the Froude rotor (ac bias introduced for the Mach rotor, sec. V.C)"}
 
 friction:
-  mu_no_bearing: {value: 0.3, unit: "", source: assumed, note: "dry sliding of the hinge tubes (metal on metal/composite 0.2-0.4)"}
+  mu_no_bearing: {value: 0.05, unit: "", source: assumed, note: "greased steel pin in a brass bush; the paper attributes the Froude rpm-sweep loss to aerodynamic, centrifugal and inertial moments first (sec. IV.A.1)"}
   mu_bearing: {value: 0.05, unit: "", source: paper, note: "F2-6 micro thrust bearing, sec. V.D.2"}
   bearing_installed: {value: false, source: paper, note: "no thrust bearing on the Froude rotor (introduced for the Mach rotor, sec. V.D.2)"}
 

@@ -56,8 +56,8 @@ flap:
 
 bender:
   free_length: {value: 1.0, unit: in, source: paper, note: "actuator cantilevered length 1 in, sec. V.D"}
-  width_root: {value: 0.75, unit: in, source: assumed, note: "tapered bender (Fig. 19), wider at the clamp"}
-  width_tip: {value: 0.4, unit: in, source: assumed, note: "tapered bender (Fig. 19); conforms to the NACA 0012 mould"}
+  width_root: {value: 1.5, unit: in, source: identified, note: "tapered bender (Fig. 19); 0.75-in first guess scaled by the factor 2 identified on the Froude bender (C2), which keeps the block-force ratio C10"}
+  width_tip: {value: 0.8, unit: in, source: identified, note: "taper of Fig. 19 (0.4-in first guess) scaled with width_root"}
   root_aft_of_elastic_axis: {value: 0.55, unit: in, source: assumed, note: "clamp placed so the 1-in bender ends just ahead of the flap hinge at 0.8c"}
   shim_material: {value: brass, source: paper, note: "brass shim, sec. II"}
   shim_thickness: {value: 3.0, unit: mil, source: identified, note: "tuned with the sheet lengths to C7 (+-10 deg at 0 rpm, 10 Hz, 95 V rms, 3:1 ac bias; 5 mil gave 9.44 deg) and C10 (block force 1.97x the 4-layer bender, stroke 0.80x); thin brass shim, within 2-6 mil"}
@@ -89,7 +89,7 @@ drive:
   ac_bias: {value: 3, unit: "", source: paper, note: "3:1 ac bias (N = 3), sec. V.D.3"}
 
 friction:
-  mu_no_bearing: {value: 0.3, unit: "", source: assumed, note: "dry sliding of the flap sleeve on the blade hinge tube (0.2-0.4); to be identified from the vacuum rpm sweep (C9)"}
+  mu_no_bearing: {value: 0.45, unit: "", source: identified, note: "tuned to C9 (+-3.2 deg at 2000 rpm, 10 Hz, vacuum, no bearing): 0.3 gave 5.8 deg; dry steel shaft on aluminium sleeve, 0.4-0.6"}
   mu_bearing: {value: 0.05, unit: "", source: paper, note: "ideal F2-6 thrust bearing, sec. V.D.2"}
   bearing_installed: {value: true, source: paper, note: "F2-6 thrust bearing fitted after the first vacuum tests, sec. V.D.2-3"}
 

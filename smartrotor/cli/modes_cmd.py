@@ -1,7 +1,8 @@
 """``smartrotor modes``: rotating natural frequencies of the blade (flap and torsion).
 
-The result is assembled from small per-component functions so further keys (the actuator
-frequencies ``actuator_hz`` once the bender model lands) are one more entry in ``run``.
+Blade flap and torsion frequencies in per-rev and Hz, and the actuator (bender-flap) frequencies
+in Hz: bender with the flap inertia, centrifugal stiffening and the propeller hinge stiffness, no
+air loads.
 """
 
 from __future__ import annotations
@@ -12,13 +13,14 @@ from typing import Any
 
 from smartrotor.cli._common import add_json_flag, finite_float
 from smartrotor.config import Rotor, load_rotor
+from smartrotor.coupled import actuator_modes
 from smartrotor.errors import InputError
 from smartrotor.structure.blade import blade_model, blade_modes
 
 
 def register(subparsers: Any) -> argparse.ArgumentParser:
     """Add the ``modes`` subcommand."""
-    parser = subparsers.add_parser("modes", help="rotating natural frequencies of the blade")
+    parser = subparsers.add_parser("modes", help="natural frequencies: blade, actuator")
     parser.add_argument("--rotor", required=True, help="froude | mach | path to a rotor YAML file")
     parser.add_argument("--rpm", required=True, type=finite_float, help="rotor speed [rpm], >= 0")
     parser.add_argument("--elements", type=int, default=None,
@@ -54,4 +56,5 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     rotor = load_rotor(args.rotor)
     result: dict[str, Any] = {"rotor": rotor.name, "rpm": args.rpm}
     result.update(blade_frequencies(rotor, omega, args.elements))
+    result["actuator_hz"] = actuator_modes(rotor, omega)[2].frequency_hz
     return result

@@ -341,7 +341,7 @@ def _friction_operators(system: PeriodicSystem, mesh: TimeMesh) -> tuple[sp.csc_
 
 
 def _solve_friction(v_lin: Array, h: Array, magnitude: Array, eps_relative: float,
-                    tol: float = 1e-9, max_iter: int = 60) -> tuple[Array, float, bool, int,
+                    tol: float = 1e-8, max_iter: int = 60) -> tuple[Array, float, bool, int,
                                                                    float]:
     """Coulomb friction at the Gauss points: ``phi = |h_f| sgn(v)``, ``v = v_lin - H phi``.
 
@@ -464,8 +464,9 @@ def solve_periodic(system: PeriodicSystem, n_elements: int = 8, order: int = 5,
     A linear system is solved once on the requested mesh (8 fifth-order elements resolve smooth
     periodic responses to ~1e-6).  With friction the response has stick-slip corners that a
     coarse time mesh cannot follow; the number of elements is doubled until the first harmonic of
-    every rubbing coordinate changes by less than ``refine_tol`` (relative), up to
-    ``max_elements``.  ``converged`` is False if that accuracy was not reached.
+    every rubbing coordinate changes by less than ``refine_tol`` (relative; for a coordinate that
+    sticks, relative to 1e-3 of its frictionless amplitude), up to ``max_elements``.
+    ``converged`` is False if that accuracy was not reached.
 
     Parameters
     ----------
@@ -483,6 +484,9 @@ def solve_periodic(system: PeriodicSystem, n_elements: int = 8, order: int = 5,
     if not any(fr.magnitude > 0 for fr in system.friction):
         return sol
     sel = np.array([np.asarray(fr.selector, dtype=float) for fr in system.friction])
+    # scale of the rubbing coordinates without friction: a flap that sticks converges to ~0
+    free = dataclasses.replace(system, friction=())
+    scale = np.abs(sel @ solve_fet(free, n_elements, order, **kwargs).harmonic("q", 1))
     ne = n_elements
     while ne * 2 <= max_elements:
         ne *= 2
@@ -491,7 +495,7 @@ def solve_periodic(system: PeriodicSystem, n_elements: int = 8, order: int = 5,
             finer = solve_fet(system, ne, order, **kwargs)
         a0 = sel @ sol.harmonic("q", 1)
         a1 = sel @ finer.harmonic("q", 1)
-        change = float(np.max(np.abs(a1 - a0) / np.maximum(np.abs(a1), 1e-300)))
+        change = float(np.max(np.abs(a1 - a0) / np.maximum(np.abs(a1), 1e-3 * scale + 1e-300)))
         sol = finer
         if change < refine_tol and finer.converged:
             return sol
