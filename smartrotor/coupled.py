@@ -156,6 +156,8 @@ class CoupledModel:
         "flap" or "torsion" for each blade mode.
     actuator_translation : ndarray, shape (n_actuator,)
         ``Phi_a^T int m N dx``: the bender's inertial force per unit modal acceleration [kg].
+    piezo_load : ndarray, shape (2, n)
+        Generalised load per volt of the drive signals S1 and S2 [N/V ...].
     """
 
     rotor: Rotor
@@ -174,6 +176,7 @@ class CoupledModel:
     blade_per_rev: Array
     blade_kinds: tuple[str, ...]
     actuator_translation: Array
+    piezo_load: Array
 
 
 def _bender_rigid_coupling(rotor: Rotor, nodes: Array, prof, npts: int = 6) -> tuple[Array,
@@ -272,8 +275,7 @@ def assemble(rotor: Rotor | str, condition: Condition) -> CoupledModel:
 
     # ---- actuator: bender FE with flap inertia, CF stiffening, propeller hinge stiffness
     prof = bender_profile(rotor)
-    drive.check_depoling(cond.voltage_rms, cond.ac_bias, prof.layer_thickness, prof.layer_side,
-                         prof.layer_signal, prof.layer_depoling_field)
+    _check_drive(rotor, cond)
     bm, k_a, modes_a = actuator_modes(rotor, omega, prof)
     g = bm.flap_selector
     na = len(modes_a.omega)
@@ -381,14 +383,9 @@ def assemble(rotor: Rotor | str, condition: Condition) -> CoupledModel:
             C[ia, ib] -= np.outer(r_delta, c_row)
             M[ia, ib] -= np.outer(r_delta, m_row)
 
-    # ---- piezo forcing from the ac-bias drive
+    # ---- piezo load per volt of S1 and S2 (the drive waveform is set by `with_drive`)
     load = np.zeros((2, n))
     load[:, ia] = bm.piezo_load @ phi_a
-    w_exc = 2 * math.pi * cond.excitation_hz
-
-    def forcing(t: Array) -> Array:
-        s1, s2 = drive.ac_bias_signals(t, cond.voltage_rms, cond.ac_bias, cond.excitation_hz)
-        return np.outer(s1, load[0]) + np.outer(s2, load[1])
 
     # ---- Coulomb friction at the hinge (eq. 27)
     h_f = flap_friction_magnitude(rotor, omega, cond.bearing) if omega > 0 else 0.0
@@ -397,12 +394,60 @@ def assemble(rotor: Rotor | str, condition: Condition) -> CoupledModel:
     if h_f > 0:
         friction = (CoulombFriction(delta_row, h_f),)
 
-    system = PeriodicSystem(M, C, K, forcing, 2 * math.pi / w_exc, A=A, Bq=Bq, Bv=Bv, G=G,
+    system = PeriodicSystem(M, C, K, _zero_forcing(n), 1.0, A=A, Bq=Bq, Bv=Bv, G=G,
                             friction=friction)
     per_rev = modes_b.frequencies / omega if omega > 0 else np.full(nb, np.nan)
-    return CoupledModel(rotor=rotor, condition=cond, system=system, n_actuator=na, n_blade=nb,
-                        delta_row=delta_row, blade_shapes=phi_b, blade=blade,
-                        flap_aero=flap_aero, flap_rows=flap_rows, atmosphere=atm,
-                        friction_magnitude=h_f, actuator_hz=modes_a.frequency_hz,
-                        blade_per_rev=per_rev, blade_kinds=tuple(modes_b.kinds),
-                        actuator_translation=phi_a.T @ t1)
+    model = CoupledModel(rotor=rotor, condition=cond, system=system, n_actuator=na, n_blade=nb,
+                         delta_row=delta_row, blade_shapes=phi_b, blade=blade,
+                         flap_aero=flap_aero, flap_rows=flap_rows, atmosphere=atm,
+                         friction_magnitude=h_f, actuator_hz=modes_a.frequency_hz,
+                         blade_per_rev=per_rev, blade_kinds=tuple(modes_b.kinds),
+                         actuator_translation=phi_a.T @ t1, piezo_load=load)
+    return with_drive(model, cond)
+
+
+def _zero_forcing(n: int):
+    return lambda t: np.zeros((len(t), n))
+
+
+def with_drive(model: CoupledModel, condition: Condition) -> CoupledModel:
+    """Return the same assembled system driven at another frequency, voltage or ac bias.
+
+    Only the forcing and the period depend on the drive, so a sweep over excitation frequency or
+    voltage at one rotor speed reuses every matrix.
+    """
+    load = model.piezo_load
+    f, v, n_bias = condition.excitation_hz, condition.voltage_rms, condition.ac_bias
+
+    def forcing(t: Array) -> Array:
+        s1, s2 = drive.ac_bias_signals(t, v, n_bias, f)
+        return np.outer(s1, load[0]) + np.outer(s2, load[1])
+
+    system = dataclasses.replace(model.system, forcing=forcing, period=1.0 / f)
+    return dataclasses.replace(model, system=system, condition=condition)
+
+
+def _structure_key(condition: Condition) -> tuple:
+    c = condition
+    return (c.omega, c.collective, c.environment, c.pressure, c.bearing, c.coupling, c.flap_loads)
+
+
+def assemble_cached(rotor: Rotor, condition: Condition, cache: dict) -> CoupledModel:
+    """Assemble, reusing the matrices of an earlier point with the same structure.
+
+    Points with the same rotor speed, collective, environment and switches share every matrix
+    (``cache`` is a plain dict owned by the caller); see :func:`assemble`.
+    """
+    key = _structure_key(condition)
+    model = cache.get(key)
+    if model is None:
+        model = cache[key] = assemble(rotor, condition)
+        return model
+    _check_drive(model.rotor, condition)
+    return with_drive(model, condition)
+
+
+def _check_drive(rotor: Rotor, cond: Condition) -> None:
+    prof = bender_profile(rotor)
+    drive.check_depoling(cond.voltage_rms, cond.ac_bias, prof.layer_thickness, prof.layer_side,
+                         prof.layer_signal, prof.layer_depoling_field)

@@ -22,7 +22,13 @@ import numpy as np
 
 from smartrotor.aero.hover import hover_aero, steady_hover
 from smartrotor.config import Rotor, load_rotor
-from smartrotor.coupled import Condition, CoupledModel, assemble, effective_rotor
+from smartrotor.coupled import (
+    Condition,
+    CoupledModel,
+    assemble,
+    assemble_cached,
+    effective_rotor,
+)
 from smartrotor.errors import InputError
 from smartrotor.hubloads import load_rows
 from smartrotor.solve.fet import solve_periodic
@@ -114,7 +120,8 @@ def predict(rotor: Rotor | str, rpm: float, excitation_hz: float | None = None,
             environment: str = "hover", bearing: bool | None = None, mu: float | None = None,
             zeta: float | None = None, linkage_mil: float | None = None,
             coupling: str = "full", flap_loads: str = "full", mass_balanced: bool = False,
-            solver: str = "fet", pressure_mbar: float | None = None) -> Prediction:
+            solver: str = "fet", pressure_mbar: float | None = None,
+            cache: dict | None = None) -> Prediction:
     """Predict the coupled response at one test point.
 
     Parameters
@@ -149,6 +156,9 @@ def predict(rotor: Rotor | str, rpm: float, excitation_hz: float | None = None,
     solver : {"fet", "time-marching"}
     pressure_mbar : float, optional
         Vacuum-chamber pressure [mbar] (default 3).
+    cache : dict, optional
+        Reuse assembled matrices between calls with the same rotor object, speed, collective,
+        environment and switches (see :func:`predict_sweep`).
 
     Returns
     -------
@@ -164,12 +174,17 @@ def predict(rotor: Rotor | str, rpm: float, excitation_hz: float | None = None,
                                flap_loads)
     if solver not in SOLVERS:
         raise InputError(f"solver must be one of {', '.join(SOLVERS)} (got {solver!r})")
-    model = assemble(rot, cond)
+    if cache is None:
+        model = assemble(rot, cond)
+    else:
+        # overrides make a new Rotor object: key the cache on what changed the configuration
+        sub = cache.setdefault((id(base), mu, zeta, linkage_mil, mass_balanced), {})
+        model = assemble_cached(rot, cond, sub)
     sol = solve_model(model, solver)
-    return _prediction(model, sol, solver)
+    return _prediction(model, sol, solver, cache)
 
 
-def _prediction(model: CoupledModel, sol, solver: str) -> Prediction:
+def _prediction(model: CoupledModel, sol, solver: str, cache: dict | None = None) -> Prediction:
     rot, cond = model.rotor, model.condition
     omega_exc = 2 * math.pi * cond.excitation_hz
     q1 = sol.harmonic("q", 1)
@@ -180,11 +195,19 @@ def _prediction(model: CoupledModel, sol, solver: str) -> Prediction:
     trim = None
     thrust = 0.0
     trim_ok = True
+    key = ("trim", id(model.blade), cond.collective)
     if cond.omega > 0 and model.atmosphere.density > 0:
-        trim = steady_hover(model.blade, hover_aero(rot), cond.collective, model.atmosphere)
+        trim = cache.get(key) if cache is not None else None
+        if trim is None:
+            trim = steady_hover(model.blade, hover_aero(rot), cond.collective, model.atmosphere)
         thrust = trim.thrust_per_blade
         trim_ok = trim.converged
-    rows = load_rows(model, trim)
+    rows = cache.get(("rows", key)) if cache is not None else None
+    if rows is None:
+        rows = load_rows(model, trim)
+    if cache is not None:
+        cache[key] = trim
+        cache[("rows", key)] = rows
     loads = rows.harmonic(q1, x1, omega_exc)
     tip = interpolation(model.blade, rot.rotor.radius).phi @ model.blade_shapes
     twist1 = tip @ q1[model.n_actuator:]
@@ -245,7 +268,11 @@ def _parameters(rot: Rotor, cond: Condition) -> dict[str, Any]:
 
 def predict_sweep(rotor: Rotor | str, points: Iterable[Mapping[str, Any]],
                   **common: Any) -> list[Prediction]:
-    """Predict many test points (the configuration is loaded once).
+    """Predict many test points, reusing the assembled matrices between them.
+
+    Points that share the rotor speed, collective, environment and switches reuse the blade and
+    actuator models, the modal reduction, the aerodynamic matrices and the steady trim; only the
+    drive and the periodic solution are recomputed.
 
     Parameters
     ----------
@@ -256,4 +283,5 @@ def predict_sweep(rotor: Rotor | str, points: Iterable[Mapping[str, Any]],
         Keyword arguments shared by all points.
     """
     base = load_rotor(rotor)
-    return [predict(base, **{**common, **dict(p)}) for p in points]
+    cache: dict = {}
+    return [predict(base, **{**common, **dict(p)}, cache=cache) for p in points]
