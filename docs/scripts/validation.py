@@ -1,0 +1,809 @@
+"""Validation report of the coupled model against Koratkar & Chopra (2000) -> docs/validation.md.
+
+Run from the repository root (uses the installed / importable ``smartrotor`` package)::
+
+    python docs/scripts/validation.py [--output docs/validation.md]
+
+Every validation item V1-V13 of the paper (and, in a separate table, the calibration items the
+configurations were tuned to) is computed with :func:`smartrotor.model.predict`, compared with the
+paper's value and judged against a band that is declared *before* any model output is seen: the
+bands live in :data:`BANDS` below and are copied into the report.  Nothing is tuned here.
+
+The paper's values are copied (with their section / figure) from Koratkar & Chopra (2000),
+"Analysis and Testing of Mach-Scaled Rotor with Trailing-Edge Flaps", AIAA J. 38(7); the
+project may not read ``/work/shared`` at run time, so the numbers live in this file.
+
+The script never stops half-way: a prediction that raises becomes an ``error`` row and the
+report is still written (atomically, :func:`smartrotor.fileio.atomic_write_text`).
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime as _dt
+import math
+import time
+import traceback
+import warnings
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import smartrotor
+from smartrotor.config import load_rotor
+from smartrotor.fileio import atomic_write_text
+from smartrotor.model import Prediction, predict
+from smartrotor.structure.bender import static_performance
+from smartrotor.structure.blade import blade_model, blade_modes
+
+LB_TO_N = 4.4482216152605  # [N/lb]
+DEFAULT_OUTPUT = Path(__file__).resolve().parents[1] / "validation.md"
+
+# --------------------------------------------------------------------------------------------
+# Bands (declared up front; see BAND_RATIONALE, which is copied into the report)
+# --------------------------------------------------------------------------------------------
+
+#: Relative tolerance of a single numeric value.  The paper states no numerical tolerance; it
+#: calls its own analysis-vs-test agreement "good correlation" (Figs. 14, 15, 26, 27) and itself
+#: over-predicts the 3/rev thrust (Fig. 16).  +-20 % is the project's declared band for a model
+#: whose unknown parameters are *assumed* (not measured) values.
+REL_TOL = 0.20
+#: Margin on a range the paper states ("+-4 to +-8 deg"): the range widened by 10 % at each end.
+RANGE_MARGIN = 0.10
+#: "approximately 180 deg out of phase" (V8): phase difference within 180 +- 30 deg.
+PHASE_TOL_DEG = 30.0
+#: "combined much smaller than either" (V8): combined < 0.5 x the smaller of the two.
+MUCH_SMALLER = 0.5
+#: "approximately 0" (V7, mass-balanced flap): |change| below a fifth of the unbalanced effect.
+NEAR_ZERO_PCT = 0.2 * 11.5
+#: "no significant loss up to 900 rpm" (C8): at least 85 % of the 0-rpm amplitude.
+NO_LOSS_FRACTION = 0.85
+
+BAND_RATIONALE = f"""\
+Bands are fixed in `docs/scripts/validation.py` (constants `REL_TOL`, `RANGE_MARGIN`, ...) before
+the model is run; they are not adjusted to the results.
+
+| band | used for | rule | why |
+|---|---|---|---|
+| rel ±{REL_TOL:.0%} | single numbers (V2, V3, V4 end points, V5, V6, V7, V9, V10, V12, \
+V13; C-items) | \\|model − paper\\| ≤ {REL_TOL:.0%} of \\|paper\\| | the paper states no \
+tolerance; it calls its own analysis-vs-test agreement "good correlation" (Figs. 14, 15, 26, \
+27) while its analysis \
+over-predicts the 3/rev thrust (Fig. 16). ±20 % is the project's declared level for a \
+model whose unknown properties are assumed, not measured. For V6/V7 the band applies to the \
+percentage change \
+itself (7.4 % → [5.9, 8.9] %), a demanding test of a differential effect. |
+| range +{RANGE_MARGIN:.0%} | "±4 to ±8 deg" (V1), "±5 to ±10 deg" (V11) | every harmonic inside \
+[lo·(1−{RANGE_MARGIN:.0%}), hi·(1+{RANGE_MARGIN:.0%})] | the paper gives a range, not values per \
+harmonic; the margin allows for reading "±4" as a rounded figure |
+| trend | "3/rev largest" (V3), "increasing trend" (V4) | V3: 3/rev shear is the largest \
+of 1–5/rev; V4: tip twist non-decreasing from 1 to 5/rev | the paper's own wording (sec. IV) |
+| phase ±{PHASE_TOL_DEG:.0f}° | "approximately 180 deg out of phase" (V8) | \
+\\|Δφ\\| ∈ [{180 - PHASE_TOL_DEG:.0f}, 180]° | "approximately" read as within a twelfth of a cycle |
+| much smaller | "combined much smaller than either" (V8) | combined < {MUCH_SMALLER} × min(lift, \
+moment) | "much smaller" read as less than half |
+| near zero | "does not affect" (V7, mass-balanced) | \\|change\\| ≤ \
+{NEAR_ZERO_PCT:.1f} % | a fifth of the 11.5 % effect the paper reports for the unbalanced flap |
+| ≥ {NO_LOSS_FRACTION:.0%} | "no significant loss up to 900 rpm" (C8) | A(900 rpm) ≥ \
+{NO_LOSS_FRACTION:.0%} A(0 rpm) | as set in the task brief |
+
+Amplitudes of the flap are compared as **half peak-to-peak** of the periodic solution
+(`flap_half_peak_to_peak_deg`), the paper's definition ("±" amplitudes); the first-harmonic
+amplitude is listed beside it. Loads and twist are first-harmonic amplitudes at the drive
+frequency (the only ones the model reports)."""
+
+
+@dataclass(frozen=True)
+class Band:
+    """A predeclared acceptance band.
+
+    Attributes
+    ----------
+    kind : str
+        ``"rel"`` (``|model - target| <= tol |target|``), ``"range"`` (``lo <= model <= hi``),
+        ``"min"`` (``model >= lo``), ``"max"`` (``|model| <= hi``) or ``"true"`` (a boolean
+        trend statement that must hold).
+    target : float
+        Paper value for ``"rel"``.
+    tol : float
+        Relative tolerance for ``"rel"`` [-].
+    lo, hi : float
+        Limits for ``"range"``, ``"min"``, ``"max"``.
+    """
+
+    kind: str
+    target: float = math.nan
+    tol: float = REL_TOL
+    lo: float = -math.inf
+    hi: float = math.inf
+
+    def describe(self, unit: str = "") -> str:
+        """Short human-readable statement of the band."""
+        u = f" {unit}" if unit else ""
+        if self.kind == "rel":
+            lo, hi = sorted((self.target * (1 - self.tol), self.target * (1 + self.tol)))
+            return f"±{self.tol:.0%} → [{_fmt(lo)}, {_fmt(hi)}]{u}"
+        if self.kind == "range":
+            return f"[{_fmt(self.lo)}, {_fmt(self.hi)}]{u}"
+        if self.kind == "min":
+            return f"≥ {_fmt(self.lo)}{u}"
+        if self.kind == "max":
+            return f"\\|x\\| ≤ {_fmt(self.hi)}{u}"
+        if self.kind == "true":
+            return "statement holds"
+        raise ValueError(f"unknown band kind {self.kind!r}")
+
+
+def rel_band(target: float, tol: float = REL_TOL) -> Band:
+    """Relative band ``target (1 +- tol)``."""
+    return Band("rel", target=target, tol=tol)
+
+
+def range_band(lo: float, hi: float, margin: float = RANGE_MARGIN) -> Band:
+    """Return the paper's range ``[lo, hi]`` widened by ``margin`` (relative) at each end."""
+    return Band("range", lo=lo * (1 - margin), hi=hi * (1 + margin))
+
+
+def judge(band: Band, value: float | bool | None) -> bool | None:
+    """Pass/fail of ``value`` against a predeclared band (None when there is no value).
+
+    A non-finite value fails (it is never "inside" a band).
+    """
+    if value is None:
+        return None
+    if band.kind == "true":
+        return bool(value)
+    v = float(value)
+    if not math.isfinite(v):
+        return False
+    if band.kind == "rel":
+        return abs(v - band.target) <= band.tol * abs(band.target)
+    if band.kind == "range":
+        return band.lo <= v <= band.hi
+    if band.kind == "min":
+        return v >= band.lo
+    if band.kind == "max":
+        return abs(v) <= band.hi
+    raise ValueError(f"unknown band kind {band.kind!r}")
+
+
+def error_text(band: Band, value: float | bool | None) -> str:
+    """Error of ``value`` relative to the band (relative error, or distance outside a range)."""
+    if value is None or isinstance(value, bool) or band.kind == "true":
+        return "—"
+    v = float(value)
+    if not math.isfinite(v):
+        return "n/a"
+    if band.kind == "rel":
+        return f"{(v - band.target) / band.target:+.1%}"
+    if band.kind in ("range", "min", "max"):
+        lo = band.lo if band.kind != "max" else -band.hi
+        if v < lo:
+            return f"{v - lo:+.3g} below"
+        if v > band.hi:
+            return f"{v - band.hi:+.3g} above"
+        return "inside"
+    return "—"
+
+
+def _fmt(x: float | bool | None, digits: int = 3) -> str:
+    if x is None:
+        return "—"
+    if isinstance(x, bool):
+        return "yes" if x else "no"
+    if not math.isfinite(x):
+        return str(x)
+    if x == 0:
+        return "0"
+    return f"{x:.{digits}g}"
+
+
+# --------------------------------------------------------------------------------------------
+# Rows and the prediction runner
+# --------------------------------------------------------------------------------------------
+
+@dataclass
+class Row:
+    """One line of a results table."""
+
+    item: str
+    condition: str
+    quantity: str
+    paper: str
+    model: float | bool | None
+    band: Band
+    unit: str = ""
+    detail: str = ""
+    converged: bool | None = None
+    error: str = ""
+
+    @property
+    def passed(self) -> bool | None:
+        """Pass/fail (None for an error row)."""
+        return None if self.error else judge(self.band, self.model)
+
+    @property
+    def verdict(self) -> str:
+        """``pass``, ``FAIL`` or ``error``."""
+        p = self.passed
+        return "error" if p is None else ("pass" if p else "**FAIL**")
+
+    def cells(self) -> list[str]:
+        """Markdown cells in the order of :data:`COLUMNS`."""
+        model = (f"error: {self.error}" if self.error
+                 else f"{_fmt(self.model)}{' ' + self.unit if self.unit and not isinstance(self.model, bool) else ''}")  # noqa: E501
+        conv = "—" if self.converged is None else ("yes" if self.converged else "**no**")
+        return [self.item, self.condition, self.quantity, self.paper, model,
+                error_text(self.band, None if self.error else self.model),
+                self.band.describe(self.unit), self.verdict, conv, self.detail]
+
+
+COLUMNS = ["item", "condition", "quantity", "paper", "model", "error", "band", "result",
+           "converged", "detail"]
+
+
+@dataclass
+class Runner:
+    """Runs and caches predictions; records wall-clock time and convergence of each."""
+
+    log: Callable[[str], None] = print
+    cache: dict[tuple, Prediction] = field(default_factory=dict)
+    records: list[dict[str, Any]] = field(default_factory=list)
+
+    def predict(self, **kwargs: Any) -> Prediction:
+        """:func:`smartrotor.model.predict` with caching; exceptions propagate to the item."""
+        key = tuple(sorted(kwargs.items()))
+        if key in self.cache:
+            return self.cache[key]
+        t0 = time.perf_counter()
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", RuntimeWarning)
+                p = predict(**kwargs)
+        except Exception as exc:
+            dt = time.perf_counter() - t0
+            self.records.append({"kwargs": kwargs, "seconds": dt, "converged": None,
+                                 "error": f"{type(exc).__name__}: {exc}"})
+            self.log(f"    predict({_kw(kwargs)}) raised {type(exc).__name__}: {exc}")
+            raise
+        dt = time.perf_counter() - t0
+        self.records.append({"kwargs": kwargs, "seconds": dt, "converged": p.converged,
+                             "error": ""})
+        self.log(f"    predict({_kw(kwargs)}) {dt:.2f} s, converged={p.converged}")
+        self.cache[key] = p
+        return p
+
+
+def _kw(kwargs: dict[str, Any]) -> str:
+    return ", ".join(f"{k}={v!r}" for k, v in kwargs.items())
+
+
+def _amp(p: Prediction) -> float:
+    """Flap amplitude compared with the paper: half peak-to-peak [deg]."""
+    return p.flap_half_peak_to_peak_deg
+
+
+def _flapdetail(p: Prediction) -> str:
+    return f"1st harmonic {p.flap_amplitude_deg:.3g} deg"
+
+
+def _all_converged(ps: Sequence[Prediction]) -> bool:
+    return all(p.converged for p in ps)
+
+
+# --------------------------------------------------------------------------------------------
+# Conditions of the paper
+# --------------------------------------------------------------------------------------------
+
+FROUDE_900 = dict(rotor="froude", rpm=900.0)
+FROUDE_900_6DEG = dict(rotor="froude", rpm=900.0, collective_deg=6.0)
+MACH_2000_VAC = dict(rotor="mach", rpm=2000.0, environment="vacuum", bearing=True)
+MACH_2000_HOVER = dict(rotor="mach", rpm=2000.0, collective_deg=6.0, bearing=True)
+HARMONICS = (1, 2, 3, 4, 5)
+#: V12 sweep: linkage arm [mil] and the representative condition (declared up front).
+V12_ARMS_MIL = tuple(range(40, 161, 10))
+V12_HARMONIC = 4
+
+
+# --------------------------------------------------------------------------------------------
+# Validation items
+# --------------------------------------------------------------------------------------------
+
+def item_v1(r: Runner) -> list[Row]:
+    """V1: Froude 900 rpm, 0 deg collective, 1-5/rev: flap amplitude +-4 to +-8 deg (test)."""
+    rows = []
+    for n in HARMONICS:
+        p = r.predict(**FROUDE_900, harmonic=n)
+        rows.append(Row("V1", f"Froude 900 rpm, 0° coll., {n}/rev", "flap amplitude (½ p-p)",
+                        "±4 to ±8 deg (test)", _amp(p), range_band(4.0, 8.0), "deg",
+                        _flapdetail(p), p.converged))
+    return rows
+
+
+def item_v2(r: Runner) -> list[Row]:
+    """V2: Froude 900 rpm, 4/rev: flap amplitude +-6 deg (test, 0 deg collective)."""
+    p = r.predict(**FROUDE_900, harmonic=4)
+    return [Row("V2", "Froude 900 rpm, 0° coll., 4/rev", "flap amplitude (½ p-p)",
+                "±6 deg (test)", _amp(p), rel_band(6.0), "deg", _flapdetail(p), p.converged)]
+
+
+V3_PAPER_LB = {1: 0.35, 2: 0.35, 3: 0.8, 4: 0.35, 5: 0.5}
+
+
+def item_v3(r: Runner) -> list[Row]:
+    """V3: Froude 900 rpm, 6 deg: oscillatory root vertical shear (analysis, Fig. 9)."""
+    rows = []
+    ps = {n: r.predict(**FROUDE_900_6DEG, harmonic=n) for n in HARMONICS}
+    for n, p in ps.items():
+        target = V3_PAPER_LB[n] * LB_TO_N
+        rows.append(Row("V3", f"Froude 900 rpm, 6° coll., {n}/rev", "root vertical shear",
+                        f"±{V3_PAPER_LB[n]} lb = {target:.3g} N (analysis)",
+                        p.root_vertical_shear_amplitude_N, rel_band(target), "N",
+                        f"phase {p.root_vertical_shear_phase_deg:+.0f}°", p.converged))
+    shear = {n: p.root_vertical_shear_amplitude_N for n, p in ps.items()}
+    largest = max(shear, key=shear.get)
+    rows.append(Row("V3", "Froude 900 rpm, 6° coll., 1–5/rev", "trend: 3/rev shear largest",
+                    "3/rev largest (analysis)", largest == 3, Band("true"), "",
+                    f"largest at {largest}/rev", _all_converged(list(ps.values()))))
+    return rows
+
+
+def item_v4(r: Runner) -> list[Row]:
+    """V4: Froude 900 rpm, 6 deg: tip twist +-0.11 deg (1/rev) rising to +-0.45 deg (5/rev)."""
+    ps = {n: r.predict(**FROUDE_900_6DEG, harmonic=n) for n in HARMONICS}
+    tw = {n: p.tip_twist_amplitude_deg for n, p in ps.items()}
+    rows = [
+        Row("V4", "Froude 900 rpm, 6° coll., 1/rev", "tip twist", "±0.11 deg (analysis)",
+            tw[1], rel_band(0.11), "deg", "", ps[1].converged),
+        Row("V4", "Froude 900 rpm, 6° coll., 5/rev", "tip twist", "±0.45 deg (analysis)",
+            tw[5], rel_band(0.45), "deg", "", ps[5].converged),
+    ]
+    seq = [tw[n] for n in HARMONICS]
+    rising = all(b >= a for a, b in zip(seq, seq[1:], strict=False))
+    rows.append(Row("V4", "Froude 900 rpm, 6° coll., 1–5/rev", "trend: twist rising with harmonic",
+                    "increasing trend (analysis)", rising, Band("true"), "",
+                    "1..5/rev: " + ", ".join(f"{v:.3g}" for v in seq) + " deg",
+                    _all_converged(list(ps.values()))))
+    return rows
+
+
+def item_v5(r: Runner) -> list[Row]:
+    """V5: Froude 900 rpm, 6 deg, 3-5/rev: oscillatory thrust about +-0.6 lb, ~10 % of steady."""
+    target = 0.6 * LB_TO_N
+    rows = []
+    ps = {n: r.predict(**FROUDE_900_6DEG, harmonic=n) for n in (3, 4, 5)}
+    nb = load_rotor("froude").rotor.n_blades
+    for n, p in ps.items():
+        rows.append(Row("V5", f"Froude 900 rpm, 6° coll., {n}/rev",
+                        f"oscillatory rotor thrust ({nb} × root shear)",
+                        f"≈±0.6 lb = {target:.3g} N (test)", p.thrust_amplitude_N,
+                        rel_band(target), "N",
+                        f"one active blade only: {p.root_vertical_shear_amplitude_N:.3g} N",
+                        p.converged))
+    ratios = [p.thrust_amplitude_N / (nb * p.steady_thrust_per_blade_N) for p in ps.values()]
+    mean = sum(ratios) / len(ratios)
+    rows.append(Row("V5", "Froude 900 rpm, 6° coll., mean of 3–5/rev",
+                    "oscillatory / steady rotor thrust", "≈10 % (test)", 100 * mean,
+                    rel_band(10.0), "%",
+                    "per harmonic: " + ", ".join(f"{100 * x:.3g}" for x in ratios) + " %",
+                    _all_converged(list(ps.values()))))
+    return rows
+
+
+def _pct_change(a: float, b: float) -> float:
+    return 100.0 * (a / b - 1.0)
+
+
+def item_v6(r: Runner) -> list[Row]:
+    """V6: Froude 900 rpm, 5/rev: aerodynamic coupling raises actuator amplitude by 7.4 %."""
+    full = r.predict(**FROUDE_900_6DEG, harmonic=5)
+    no_aero = r.predict(**FROUDE_900_6DEG, harmonic=5, coupling="inertial")
+    ch = _pct_change(_amp(full), _amp(no_aero))
+    return [Row("V6", "Froude 900 rpm, 6° coll., 5/rev",
+                "flap amplitude: full vs without aero coupling", "+7.4 % (analysis, Fig. 7)",
+                ch, rel_band(7.4), "%",
+                f"full {_amp(full):.4g}, inertial-only {_amp(no_aero):.4g} deg; 1st harm. "
+                f"{_pct_change(full.flap_amplitude_deg, no_aero.flap_amplitude_deg):+.2f} %",
+                full.converged and no_aero.converged)]
+
+
+def item_v7(r: Runner) -> list[Row]:
+    """V7: Froude 900 rpm, 3/rev: inertial coupling +11.5 % (unbalanced), ~0 (mass-balanced)."""
+    rows = []
+    for balanced in (False, True):
+        full = r.predict(**FROUDE_900_6DEG, harmonic=3, mass_balanced=balanced)
+        no_in = r.predict(**FROUDE_900_6DEG, harmonic=3, mass_balanced=balanced, coupling="aero")
+        ch = _pct_change(_amp(full), _amp(no_in))
+        band = Band("max", hi=NEAR_ZERO_PCT) if balanced else rel_band(11.5)
+        rows.append(Row("V7", f"Froude 900 rpm, 6° coll., 3/rev, "
+                        f"{'mass-balanced' if balanced else 'unbalanced'} flap",
+                        "flap amplitude: full vs without inertial coupling",
+                        "≈0 (analysis, Fig. 8)" if balanced else "+11.5 % (analysis, Fig. 8)",
+                        ch, band, "%",
+                        f"full {_amp(full):.4g}, aero-only {_amp(no_in):.4g} deg; 1st harm. "
+                        f"{_pct_change(full.flap_amplitude_deg, no_in.flap_amplitude_deg):+.2f} %",
+                        full.converged and no_in.converged))
+    return rows
+
+
+def item_v8(r: Runner) -> list[Row]:
+    """V8: Froude 900 rpm, 1/rev: pure-lift vs pure-moment root shear ~180 deg apart (Fig. 11)."""
+    lift = r.predict(**FROUDE_900_6DEG, harmonic=1, flap_loads="lift")
+    moment = r.predict(**FROUDE_900_6DEG, harmonic=1, flap_loads="moment")
+    full = r.predict(**FROUDE_900_6DEG, harmonic=1)
+    dphi = abs((lift.root_vertical_shear_phase_deg - moment.root_vertical_shear_phase_deg
+                + 180.0) % 360.0 - 180.0)
+    smaller = min(lift.root_vertical_shear_amplitude_N, moment.root_vertical_shear_amplitude_N)
+    ratio = full.root_vertical_shear_amplitude_N / smaller if smaller > 0 else math.inf
+    conv = lift.converged and moment.converged and full.converged
+    return [
+        Row("V8", "Froude 900 rpm, 6° coll., 1/rev", "phase: lift-flap vs moment-flap shear",
+            "≈180° out of phase (analysis)", dphi,
+            Band("range", lo=180.0 - PHASE_TOL_DEG, hi=180.0), "deg",
+            f"lift {lift.root_vertical_shear_phase_deg:+.0f}°, "
+            f"moment {moment.root_vertical_shear_phase_deg:+.0f}°", conv),
+        Row("V8", "Froude 900 rpm, 6° coll., 1/rev",
+            "combined shear / min(lift, moment)", "much smaller than either (analysis)",
+            ratio, Band("max", hi=MUCH_SMALLER), "",
+            f"lift {lift.root_vertical_shear_amplitude_N:.3g} N, moment "
+            f"{moment.root_vertical_shear_amplitude_N:.3g} N, combined "
+            f"{full.root_vertical_shear_amplitude_N:.3g} N", conv),
+    ]
+
+
+def item_v9_v10(r: Runner) -> list[Row]:
+    """V9/V10: Mach with bearing, 2000 rpm vacuum, 10 Hz +-7.7 deg, 40 Hz +-8.6 deg (test)."""
+    rows = []
+    for item, hz, target in (("V9", 10.0, 7.7), ("V10", 40.0, 8.6)):
+        try:
+            p = r.predict(**MACH_2000_VAC, excitation_hz=hz)
+        except Exception as exc:
+            rows.append(_error_row(item, f"Mach + bearing, 2000 rpm, {hz:g} Hz, vacuum",
+                                   "flap amplitude (½ p-p)", f"±{target} deg (test)",
+                                   rel_band(target), "deg", exc))
+            continue
+        rows.append(Row(item, f"Mach + bearing (μ = {p.parameters['mu']:g}), 2000 rpm, "
+                        f"{hz:g} Hz, vacuum", "flap amplitude (½ p-p)", f"±{target} deg (test)",
+                        _amp(p), rel_band(target), "deg", _flapdetail(p), p.converged))
+    return rows
+
+
+def item_v11(r: Runner) -> list[Row]:
+    """V11: Mach with bearing, 2000 rpm, 6 deg, hover, 1-5/rev: +-5 to +-10 deg (analysis)."""
+    rows = []
+    for n in HARMONICS:
+        cond = f"Mach + bearing, 2000 rpm, 6° coll., hover, {n}/rev"
+        try:
+            p = r.predict(**MACH_2000_HOVER, harmonic=n)
+        except Exception as exc:
+            rows.append(_error_row("V11", cond, "flap amplitude (½ p-p)",
+                                   "±5 to ±10 deg (analysis)", range_band(5.0, 10.0), "deg",
+                                   exc))
+            continue
+        rows.append(Row("V11", cond, "flap amplitude (½ p-p)", "±5 to ±10 deg (analysis)",
+                        _amp(p), range_band(5.0, 10.0), "deg", _flapdetail(p), p.converged))
+    return rows
+
+
+def item_v12(r: Runner) -> list[Row]:
+    """V12: Mach 2000 rpm hover: optimum linkage arm 80 mil (analysis).
+
+    Declared condition: 4/rev, 6 deg collective, thrust bearing, 95 V rms 3:1 ac bias; the arm
+    that maximises the half peak-to-peak flap amplitude on a 10-mil grid from 40 to 160 mil.
+    """
+    amps: dict[int, float] = {}
+    conv = True
+    failed = []
+    for arm in V12_ARMS_MIL:
+        try:
+            p = r.predict(**MACH_2000_HOVER, harmonic=V12_HARMONIC, linkage_mil=float(arm))
+        except Exception:
+            failed.append(arm)
+            continue
+        amps[arm] = _amp(p)
+        conv = conv and p.converged
+    best = max(amps, key=amps.get)
+    edge = " (optimum at the edge of the sweep)" if best in (V12_ARMS_MIL[0],
+                                                              V12_ARMS_MIL[-1]) else ""
+    detail = ("A(arm) = " + ", ".join(f"{a}:{amps[a]:.3g}" for a in sorted(amps)) + " deg"
+              + edge + (f"; failed arms {failed}" if failed else ""))
+    return [Row("V12", f"Mach + bearing, 2000 rpm, 6° coll., hover, {V12_HARMONIC}/rev; "
+                f"arm {V12_ARMS_MIL[0]}–{V12_ARMS_MIL[-1]} mil step 10",
+                "linkage arm maximising flap amplitude", "80 mil (analysis)", float(best),
+                rel_band(80.0), "mil", detail, conv)]
+
+
+def item_v13(r: Runner) -> list[Row]:
+    """V13: Mach, 3:1 ac bias vs pure sine at 95 V rms: about 2x force and stroke (test)."""
+    s3 = static_performance("mach", ac_bias=3.0)
+    s1 = static_performance("mach", ac_bias=1.0)
+    rows = [
+        Row("V13", "Mach 8-layer bender, static, 95 V rms", "block force ratio 3:1 / sine",
+            "≈2× (test)", s3.block_force / s1.block_force, rel_band(2.0), "",
+            f"{s3.block_force:.3g} vs {s1.block_force:.3g} N"),
+        Row("V13", "Mach 8-layer bender, static, 95 V rms", "free stroke ratio 3:1 / sine",
+            "≈2× (test)", s3.free_tip_deflection / s1.free_tip_deflection, rel_band(2.0), "",
+            f"{s3.free_tip_deflection * 1e3:.3g} vs {s1.free_tip_deflection * 1e3:.3g} mm"),
+    ]
+    p3 = r.predict(rotor="mach", rpm=0.0, excitation_hz=10.0, environment="vacuum", ac_bias=3.0)
+    p1 = r.predict(rotor="mach", rpm=0.0, excitation_hz=10.0, environment="vacuum", ac_bias=1.0)
+    rows.append(Row("V13", "Mach, 0 rpm, 10 Hz, vacuum, 95 V rms",
+                    "flap amplitude ratio 3:1 / sine", "≈2× (test)", _amp(p3) / _amp(p1),
+                    rel_band(2.0), "", f"{_amp(p3):.3g} vs {_amp(p1):.3g} deg",
+                    p3.converged and p1.converged))
+    return rows
+
+
+VALIDATION_ITEMS: tuple[Callable[[Runner], list[Row]], ...] = (
+    item_v1, item_v2, item_v3, item_v4, item_v5, item_v6, item_v7, item_v8, item_v9_v10,
+    item_v11, item_v12, item_v13)
+
+
+# --------------------------------------------------------------------------------------------
+# Calibration items (tuned to; shown for completeness)
+# --------------------------------------------------------------------------------------------
+
+def item_c1_c2(r: Runner) -> list[Row]:
+    """C1 (Froude 0 rpm 15 Hz +-10 deg) and C2 (900 rpm 15 Hz 0 deg +-4 deg)."""
+    p0 = r.predict(rotor="froude", rpm=0.0, excitation_hz=15.0)
+    p9 = r.predict(rotor="froude", rpm=900.0, excitation_hz=15.0)
+    return [
+        Row("C1", "Froude, 0 rpm, 15 Hz, 95 V rms sine, air", "flap amplitude (½ p-p)",
+            "≈±10 deg (test)", _amp(p0), rel_band(10.0), "deg", _flapdetail(p0), p0.converged),
+        Row("C2", "Froude, 900 rpm, 15 Hz (1/rev), 0° coll.", "flap amplitude (½ p-p)",
+            "±4 deg (test)", _amp(p9), rel_band(4.0), "deg", _flapdetail(p9), p9.converged),
+    ]
+
+
+def item_c3(r: Runner) -> list[Row]:
+    """C3: Froude 900 rpm 6 deg: steady thrust per blade 6 lb (26.68 N)."""
+    p = r.predict(**FROUDE_900_6DEG, harmonic=1)
+    return [Row("C3", "Froude, 900 rpm, 6° coll.", "steady thrust per blade",
+                "6 lb = 26.7 N (test)", p.steady_thrust_per_blade_N, rel_band(6 * LB_TO_N), "N",
+                "", p.converged)]
+
+
+def item_c4_c5(r: Runner) -> list[Row]:
+    """C4 (first torsion 5.4/rev, test) and C5 (second flap near 3/rev, analysis)."""
+    rotor = load_rotor("froude")
+    omega = 900.0 * 2 * math.pi / 60.0
+    modes = blade_modes(blade_model(rotor, omega), rotor.analysis.n_flap_modes,
+                        rotor.analysis.n_torsion_modes)
+    pr = modes.per_rev
+    tors = pr[modes.of_kind("torsion")]
+    flap = pr[modes.of_kind("flap")]
+    return [
+        Row("C4", "Froude blade, 900 rpm", "first torsion frequency", "5.4/rev (test)",
+            float(tors[0]), rel_band(5.4), "/rev", ""),
+        Row("C5", "Froude blade, 900 rpm", "second flap frequency", "near 3/rev (analysis)",
+            float(flap[1]), rel_band(3.0), "/rev",
+            "flap modes " + ", ".join(f"{x:.3g}" for x in flap) + "/rev"),
+    ]
+
+
+def item_c7_c8_c9(r: Runner) -> list[Row]:
+    """C7 (0 rpm +-10 deg), C8 (no significant loss to 900 rpm), C9 (2000 rpm +-3.2 deg)."""
+    base = dict(rotor="mach", excitation_hz=10.0, environment="vacuum", bearing=False)
+    p0 = r.predict(**base, rpm=0.0)
+    p9 = r.predict(**base, rpm=900.0)
+    p20 = r.predict(**base, rpm=2000.0)
+    return [
+        Row("C7", "Mach, no bearing, 0 rpm, 10 Hz, 95 V rms 3:1, vacuum",
+            "flap amplitude (½ p-p)", "±10 deg (test)", _amp(p0), rel_band(10.0), "deg",
+            _flapdetail(p0), p0.converged),
+        Row("C8", "Mach, no bearing, 900 rpm, 10 Hz, vacuum", "flap amplitude / C7",
+            "no significant loss (test)", _amp(p9) / _amp(p0),
+            Band("min", lo=NO_LOSS_FRACTION), "", f"{_amp(p9):.3g} deg at 900 rpm",
+            p9.converged and p0.converged),
+        Row("C9", "Mach, no bearing, 2000 rpm, 10 Hz, vacuum", "flap amplitude (½ p-p)",
+            "±3.2 deg (test)", _amp(p20), rel_band(3.2), "deg", _flapdetail(p20),
+            p20.converged),
+    ]
+
+
+def item_c10(r: Runner) -> list[Row]:
+    """C10: 8-layer block force about 2x the 4-layer bender, similar free stroke (95 V sine)."""
+    s8 = static_performance("mach", ac_bias=1.0)
+    s4 = static_performance("froude", ac_bias=1.0)
+    return [
+        Row("C10", "benders static, 95 V rms sine", "block force 8-layer / 4-layer",
+            "≈2× (test)", s8.block_force / s4.block_force, rel_band(2.0), "",
+            f"{s8.block_force:.3g} vs {s4.block_force:.3g} N"),
+        Row("C10", "benders static, 95 V rms sine", "free stroke 8-layer / 4-layer",
+            "similar (test)", s8.free_tip_deflection / s4.free_tip_deflection, rel_band(1.0),
+            "", f"{s8.free_tip_deflection * 1e3:.3g} vs {s4.free_tip_deflection * 1e3:.3g} mm"),
+    ]
+
+
+CALIBRATION_ITEMS: tuple[Callable[[Runner], list[Row]], ...] = (
+    item_c1_c2, item_c3, item_c4_c5, item_c7_c8_c9, item_c10)
+
+
+# --------------------------------------------------------------------------------------------
+# Running and rendering
+# --------------------------------------------------------------------------------------------
+
+def _item_id(fn: Callable) -> str:
+    doc = (fn.__doc__ or fn.__name__).split(":")[0]
+    return doc.split()[0]
+
+
+def _error_row(item: str, condition: str, quantity: str, paper: str, band: Band, unit: str,
+               exc: BaseException) -> Row:
+    return Row(item, condition, quantity, paper, None, band, unit,
+               error=f"{type(exc).__name__}: {exc}")
+
+
+def run_items(items: Sequence[Callable[[Runner], list[Row]]], runner: Runner) -> list[Row]:
+    """Evaluate items; an item that raises becomes one error row (the run continues)."""
+    rows: list[Row] = []
+    for fn in items:
+        name = _item_id(fn)
+        runner.log(f"[{name}] {(fn.__doc__ or '').splitlines()[0]}")
+        try:
+            new = fn(runner)
+        except Exception as exc:  # never crash half-way: record and continue
+            runner.log(traceback.format_exc(limit=3))
+            new = [_error_row(name, "see item", "see item", "see item", Band("true"), "", exc)]
+        for row in new:
+            runner.log(f"    {row.item}: {row.quantity} = {_fmt(row.model)} -> {row.verdict}")
+        rows.extend(new)
+    return rows
+
+
+def markdown_table(rows: Sequence[Row]) -> str:
+    """Rows as a GitHub-markdown table."""
+    lines = ["| " + " | ".join(COLUMNS) + " |", "|" + "---|" * len(COLUMNS)]
+    for row in rows:
+        lines.append("| " + " | ".join(c.replace("|", "\\|") if c and "\\|" not in c else c
+                                        for c in row.cells()) + " |")
+    return "\n".join(lines)
+
+
+def summary(rows: Sequence[Row]) -> tuple[int, int, int]:
+    """Count rows: (passed, failed, errors)."""
+    p = sum(1 for r in rows if r.passed is True)
+    f = sum(1 for r in rows if r.passed is False)
+    e = sum(1 for r in rows if r.passed is None)
+    return p, f, e
+
+
+def _items_passed(rows: Sequence[Row]) -> tuple[int, int]:
+    by_item: dict[str, list[bool | None]] = {}
+    for r in rows:
+        by_item.setdefault(r.item, []).append(r.passed)
+    return sum(1 for v in by_item.values() if all(x is True for x in v)), len(by_item)
+
+
+def render(validation: Sequence[Row], calibration: Sequence[Row], runner: Runner,
+           seconds: float, date: str, notes: str = "") -> str:
+    """Render the whole report as markdown."""
+    vp, vf, ve = summary(validation)
+    cp, cf, ce = summary(calibration)
+    vip, vin = _items_passed(validation)
+    n_pred = len(runner.records)
+    n_nc = sum(1 for x in runner.records if x["converged"] is False)
+    n_err = sum(1 for x in runner.records if x["error"])
+    slowest = max(runner.records, key=lambda x: x["seconds"], default=None)
+    parts = [
+        "# Validation of the coupled model against Koratkar & Chopra (2000)",
+        "",
+        "*Generated by `python docs/scripts/validation.py` — do not edit by hand.*",
+        "",
+        f"- smartrotor version: `{smartrotor.__version__}`",
+        f"- generated: {date}",
+        f"- wall-clock time of the script: {seconds:.1f} s; {n_pred} distinct predictions "
+        f"({n_nc} not converged, {n_err} raised)"
+        + (f"; slowest {slowest['seconds']:.2f} s ({_kw(slowest['kwargs'])})" if slowest
+           else ""),
+        "- source of the paper values: Koratkar & Chopra (2000), AIAA J. 38(7), sec. IV–V, "
+        "Figs. 7–11, 14–16, 20, 26–28 (numbers as stated in the text).",
+        "- the rotor configurations (`config/rotors/*.yaml`) were calibrated to the C-items "
+        "only; nothing was tuned for this report.",
+        "",
+        "## Summary",
+        "",
+        f"- validation set: **{vp} of {vp + vf + ve} rows pass** ({vf} fail, {ve} errors); "
+        f"{vip} of {vin} items pass in every row.",
+        f"- calibration set (tuned to, shown for completeness): {cp} of {cp + cf + ce} rows pass "
+        f"({cf} fail, {ce} errors).",
+        "",
+        "## Acceptance bands (declared before running)",
+        "",
+        BAND_RATIONALE,
+        "",
+        "## Validation set (not tuned to)",
+        "",
+        markdown_table(validation),
+        "",
+        "## Calibration set: tuned to, shown for completeness",
+        "",
+        "C6 (ring-down damping 0.2) enters the configuration directly as the actuator modal "
+        "damping and is not re-evaluated here.",
+        "",
+        markdown_table(calibration),
+        "",
+    ]
+    if notes:
+        parts += ["## Observations", "", notes.strip(), ""]
+    return "\n".join(parts)
+
+
+#: Hand-written interpretation, written after the run of smartrotor 0.1.0 (commit c19024c) and
+#: kept separate from the generated tables above; re-read it if the model changes.
+NOTES = """\
+*Interpretation written for smartrotor 0.1.0 (main at c19024c); the tables above are regenerated
+on every run, this section is not.*
+
+- **Flap amplitudes of the Mach rotor (V9, V10, V11) agree**, but these are the items closest to
+  the calibration: C7 (0 rpm) and C9 (no-bearing friction) fix the Mach bender and the friction
+  model, and V9/V10 only swap mu 0.45 for the paper's 0.05. V11 sits at the low end of the
+  paper's 5-10 deg (4.7-6.4 deg half peak-to-peak; 5.2-6.8 deg first harmonic), consistent with
+  the paper's own "+-5 deg can be achieved" in the abstract.
+- **Froude flap amplitude rises too little with frequency** (V1 3/rev 3.37 deg just below the
+  range; V2 4/rev 3.97 deg vs 6 deg). The model's first actuator mode is at 85 Hz (5.6/rev) at
+  900 rpm with the assumed damping 0.2, so the 4/rev (60 Hz) resonant rise the paper shows in
+  Fig. 15 is weak; the bender-flap natural frequency was not a calibration item.
+- **Blade loads and twist are too large** (V3: root shear +28 % to +107 %; V4: tip twist +397 %
+  at 1/rev, +121 % at 5/rev). Plausible causes: (i) thin-airfoil flap lift and pitching moment
+  (Theodorsen) with no flap-effectiveness reduction for gap and boundary layer (real plain flaps
+  give typically 50-70 % of thin-airfoil values); (ii) C4 calibrates the torsion *frequency*,
+  i.e. GJ/I_p, not GJ itself, and the quasi-static 1/rev twist scales with 1/GJ, so an assumed
+  GJ that is too low gives too much twist at the right frequency; the larger twist then feeds
+  lift back into the shear. The trends hold (3/rev largest because 3/rev is 0.2/rev below the
+  second flap mode at 3.21/rev; twist rises towards the 5.42/rev torsion mode).
+- **Oscillatory thrust (V5) is over-predicted** by 2.4-3.4x with rotor thrust = 2 x root shear
+  (both blades in phase). Fig. 9 speaks of "the active blade"; with one active blade the rotor
+  thrust equals one root shear (3.2-4.6 N), still +21 % to +71 % above the test 2.67 N. The
+  ratio to steady thrust (13 %) is closer because the steady thrust is also 7 % high (C3).
+- **Coupling effects (V6, V7)**: the aerodynamic coupling has the right sign and size (+9.6 %
+  vs +7.4 %, outside the demanding +-20 % band). The inertial coupling of the unbalanced flap
+  has the *opposite sign* (-21.8 % vs +11.5 %): at 3/rev the drive sits just below the second
+  flap mode (3.21/rev), where the phase of the blade's flap acceleration at the flap station,
+  and so the sign of the inertial moment on the flap, changes across the resonance; a second
+  flap mode slightly below 3/rev in the paper's model would flip it. With the mass-balanced
+  flap the model still shows +5.9 % (paper: no effect). This residual is worth checking in
+  `smartrotor.coupled`: with the flap c.g. on the hinge, what remains is the flap's rotary
+  inertia driven by blade twist acceleration and the bender's own mass carried by the blade;
+  the paper's statement suggests it neglected (or found negligible) both.
+- **V8 agrees**: lift-only and moment-only shears are 171 deg apart, and the combined shear is
+  0.29 of the smaller one.
+- **V12**: the amplitude-vs-arm curve is flat near its maximum (60 mil: 5.96 deg, 80 mil:
+  5.67 deg, -5 %); the model's optimum (60 mil) is 25 % shorter than the paper's 80 mil. The
+  optimum is the impedance match between bender tip stiffness and the flap's hinge-moment
+  stiffness (aerodynamic + centrifugal + friction) seen through the arm, so too stiff an
+  assumed external load moves it to shorter arms.
+- **V13 passes by construction**: the bender model is linear in voltage, and the 3:1 waveform
+  has exactly twice the peak-to-peak of the pure sine, so every ratio is 2.00. It checks the
+  drive implementation, not the physics (the paper's test would also include nonlinear d31).
+- **Amplitude definition matters with friction**: half peak-to-peak (used here, the paper's
+  definition) and first-harmonic amplitudes differ by up to 20 % in sticking cases (C9: 2.59 vs
+  3.18 deg; the configuration was tuned to the first harmonic 3.18 deg). C8 misses the
+  predeclared 85 % by 0.7 points (0.843).
+"""
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Compute everything and write the report; return 0 (errors are rows, not exit codes)."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--output", type=Path, default=DEFAULT_OUTPUT,
+                    help=f"report path (default {DEFAULT_OUTPUT})")
+    args = ap.parse_args(argv)
+    t0 = time.perf_counter()
+    runner = Runner()
+    validation = run_items(VALIDATION_ITEMS, runner)
+    calibration = run_items(CALIBRATION_ITEMS, runner)
+    seconds = time.perf_counter() - t0
+    notes = NOTES
+    date = _dt.datetime.now().astimezone().strftime("%Y-%m-%d %H:%M %Z")
+    text = render(validation, calibration, runner, seconds, date, notes)
+    atomic_write_text(args.output, text)
+    vp, vf, ve = summary(validation)
+    print(f"validation: {vp} pass, {vf} fail, {ve} error; wrote {args.output} "
+          f"in {seconds:.1f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
