@@ -406,6 +406,32 @@ def assemble(rotor: Rotor | str, condition: Condition) -> CoupledModel:
     return with_drive(model, cond)
 
 
+def stability(system: PeriodicSystem) -> tuple[float, float]:
+    """Eigen-analysis of the linear coupled system (friction left out).
+
+    Returns
+    -------
+    growth : float
+        Largest real part of the eigenvalues [1/s]; > 0 means the system is unstable (flutter):
+        no periodic response would be observed and the time-marching reference diverges.
+    frequency_hz : float
+        Damped frequency of that mode [Hz].
+    """
+    n, m = system.n, system.m
+    minv = np.linalg.inv(system.M)
+    a = np.zeros((2 * n + m, 2 * n + m))
+    a[:n, n:2 * n] = np.eye(n)
+    a[n:2 * n, :n] = -minv @ system.K
+    a[n:2 * n, n:2 * n] = -minv @ system.C
+    a[n:2 * n, 2 * n:] = minv @ system.G
+    a[2 * n:, :n] = system.Bq
+    a[2 * n:, n:2 * n] = system.Bv
+    a[2 * n:, 2 * n:] = system.A
+    ev = np.linalg.eigvals(a)
+    i = int(np.argmax(ev.real))
+    return float(ev[i].real), float(abs(ev[i].imag) / (2 * math.pi))
+
+
 def _zero_forcing(n: int):
     return lambda t: np.zeros((len(t), n))
 

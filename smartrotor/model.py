@@ -28,6 +28,7 @@ from smartrotor.coupled import (
     assemble,
     assemble_cached,
     effective_rotor,
+    stability,
 )
 from smartrotor.errors import InputError
 from smartrotor.hubloads import load_rows
@@ -58,6 +59,9 @@ class Prediction:
     rpm: float
     environment: str
     converged: bool
+    stable: bool
+    max_growth_rate_1_per_s: float
+    least_stable_mode_hz: float
     solver: str
     time_elements: int
     newton_iterations: int
@@ -222,6 +226,11 @@ def _prediction(model: CoupledModel, sol, solver: str, cache: dict | None = None
     if not converged:
         warnings.warn("prediction did not converge; see Prediction.converged", RuntimeWarning,
                       stacklevel=3)
+    growth, mode_hz = stability(model.system)
+    if growth > 0:
+        warnings.warn(f"the coupled system is unstable (flutter): a mode at {mode_hz:.4g} Hz grows "
+                      f"at {growth:.3g} 1/s; the periodic response would not be observed",
+                      RuntimeWarning, stacklevel=3)
     mesh = getattr(sol, "mesh", None)
     return Prediction(
         flap_amplitude_deg=math.degrees(abs(delta1)),
@@ -240,6 +249,9 @@ def _prediction(model: CoupledModel, sol, solver: str, cache: dict | None = None
         rpm=cond.omega * 60 / (2 * math.pi),
         environment=cond.environment,
         converged=converged,
+        stable=growth <= 0,
+        max_growth_rate_1_per_s=growth,
+        least_stable_mode_hz=mode_hz,
         solver=solver,
         time_elements=mesh.n_elements if mesh is not None else 0,
         newton_iterations=getattr(sol, "iterations", 0),
