@@ -89,7 +89,7 @@ drive:
   ac_bias: {value: 3, unit: "", source: paper, note: "3:1 ac bias (N = 3), sec. V.D.3"}
 
 friction:
-  mu_no_bearing: {value: 0.45, unit: "", source: identified, note: "tuned to C9 (+-3.2 deg at 2000 rpm, 10 Hz, vacuum, no bearing): 0.3 gave 5.8 deg; dry steel shaft on aluminium sleeve, 0.4-0.6"}
+  mu_no_bearing: {value: 0.41, unit: "", source: identified, note: "tuned to C9 (+-3.2 deg half peak-to-peak at 2000 rpm, 10 Hz, vacuum, no bearing): 0.3 gave 5.3 deg; dry steel shaft on aluminium sleeve, 0.4-0.6"}
   mu_bearing: {value: 0.05, unit: "", source: paper, note: "ideal F2-6 thrust bearing, sec. V.D.2"}
   bearing_installed: {value: true, source: paper, note: "F2-6 thrust bearing fitted after the first vacuum tests, sec. V.D.2-3"}
 
