@@ -1,0 +1,49 @@
+"""Benchmarks of the coupled model (run with `make bench`)."""
+
+import warnings
+
+import pytest
+
+from smartrotor.config import load_rotor
+from smartrotor.coupled import assemble
+from smartrotor.model import condition_from_args, predict, predict_sweep
+from smartrotor.solve.fet import solve_periodic
+from smartrotor.solve.marching import solve_marching
+
+warnings.simplefilter("ignore", RuntimeWarning)
+
+
+@pytest.fixture(scope="module")
+def mach():
+    return load_rotor("mach")
+
+
+def test_predict_linear(benchmark, mach):
+    """Mach hover 4/rev, no friction: the model's default discretisation (8 x 5th-order)."""
+    benchmark(predict, mach, rpm=2000, harmonic=4, collective_deg=6, mu=0)
+
+
+def test_predict_default_with_friction(benchmark, mach):
+    """Mach hover 4/rev with the thrust bearing (Coulomb friction, mesh refinement)."""
+    benchmark(predict, mach, rpm=2000, harmonic=4, collective_deg=6)
+
+
+def test_sweep_100_points(benchmark, mach):
+    """100-point frequency sweep at 2000 rpm in vacuum (no friction)."""
+    points = [dict(rpm=2000, excitation_hz=f, environment="vacuum", mu=0) for f in range(5, 105)]
+    benchmark.pedantic(predict_sweep, args=(mach, points), rounds=3, iterations=1)
+
+
+def test_fet_vs_marching_same_system(benchmark, mach):
+    """FET solve alone, to compare with the marching reference below (same system)."""
+    model = assemble(mach, condition_from_args(mach, 2000, harmonic=4, collective_deg=6))
+    benchmark(solve_periodic, model.system)
+
+
+def test_marching_reference(benchmark, mach):
+    """Time-marching reference on the same system (Radau to a periodic state)."""
+    model = assemble(mach, condition_from_args(mach, 2000, harmonic=4, collective_deg=6))
+    eps = solve_periodic(model.system).friction_eps
+    benchmark.pedantic(solve_marching, args=(model.system,),
+                       kwargs=dict(friction_eps=eps, rtol=1e-8, atol=1e-12,
+                                   periodic_tol=1e-6), rounds=1, iterations=1)
