@@ -269,7 +269,7 @@ class Runner:
             raise
         dt = time.perf_counter() - t0
         self.records.append({"kwargs": kwargs, "seconds": dt, "converged": p.converged,
-                             "error": ""})
+                             "stable": p.stable, "error": ""})
         self.log(f"    predict({_kw(kwargs)}) {dt:.2f} s, converged={p.converged}")
         self.cache[key] = p
         return p
@@ -685,6 +685,7 @@ def render(validation: Sequence[Row], calibration: Sequence[Row], runner: Runner
     n_pred = len(runner.records)
     n_nc = sum(1 for x in runner.records if x["converged"] is False)
     n_err = sum(1 for x in runner.records if x["error"])
+    unstable = [x for x in runner.records if x.get("stable") is False]
     slowest = max(runner.records, key=lambda x: x["seconds"], default=None)
     parts = [
         "# Validation of the coupled model against Koratkar & Chopra (2000)",
@@ -697,6 +698,12 @@ def render(validation: Sequence[Row], calibration: Sequence[Row], runner: Runner
         f"({n_nc} not converged, {n_err} raised)"
         + (f"; slowest {slowest['seconds']:.2f} s ({_kw(slowest['kwargs'])})" if slowest
            else ""),
+        f"- flutter check: {len(unstable)} of {n_pred} predicted systems have an unstable "
+        "eigenvalue (`Prediction.stable` is False): "
+        + ("; ".join(sorted({_kw(x['kwargs']) for x in unstable})[:6])
+           + (" ..." if len(unstable) > 6 else "") if unstable else "none")
+        + ". Their periodic responses would not be observed on a real rotor; see "
+        "docs/coupled.md (flap-bending flutter of the unbalanced Froude flap).",
         "- source of the paper values: Koratkar & Chopra (2000), AIAA J. 38(7), sec. IV–V, "
         "Figs. 7–11, 14–16, 20, 26–28 (numbers as stated in the text).",
         "- the rotor configurations (`config/rotors/*.yaml`) were calibrated to the C-items "
