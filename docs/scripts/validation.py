@@ -737,15 +737,15 @@ def render(validation: Sequence[Row], calibration: Sequence[Row], runner: Runner
     return "\n".join(parts)
 
 
-#: Hand-written interpretation, written after the run of smartrotor 0.1.0 (commit c19024c) and
+#: Hand-written interpretation, written after the run of smartrotor 0.1.0 (after the C9 re-identification) and
 #: kept separate from the generated tables above; re-read it if the model changes.
 NOTES = """\
-*Interpretation written for smartrotor 0.1.0 (main at c19024c); the tables above are regenerated
+*Interpretation written for smartrotor 0.1.0 (after the C9 re-identification on half peak-to-peak and the flutter check); the tables above are regenerated
 on every run, this section is not.*
 
 - **Flap amplitudes of the Mach rotor (V9, V10, V11) agree**, but these are the items closest to
   the calibration: C7 (0 rpm) and C9 (no-bearing friction) fix the Mach bender and the friction
-  model, and V9/V10 only swap mu 0.45 for the paper's 0.05. V11 sits at the low end of the
+  model, and V9/V10 only swap mu 0.41 for the paper's 0.05. V11 sits at the low end of the
   paper's 5-10 deg (4.7-6.4 deg half peak-to-peak; 5.2-6.8 deg first harmonic), consistent with
   the paper's own "+-5 deg can be achieved" in the abstract.
 - **Froude flap amplitude rises too little with frequency** (V1 3/rev 3.37 deg just below the
@@ -785,9 +785,15 @@ on every run, this section is not.*
   has exactly twice the peak-to-peak of the pure sine, so every ratio is 2.00. It checks the
   drive implementation, not the physics (the paper's test would also include nonlinear d31).
 - **Amplitude definition matters with friction**: half peak-to-peak (used here, the paper's
-  definition) and first-harmonic amplitudes differ by up to 20 % in sticking cases (C9: 2.59 vs
-  3.18 deg; the configuration was tuned to the first harmonic 3.18 deg). C8 misses the
-  predeclared 85 % by 0.7 points (0.843).
+  definition) and first-harmonic amplitudes differ by up to 20 % in sticking cases (C9: 3.2 vs
+  3.9 deg); the configuration is calibrated on half peak-to-peak, like this report.
+- **The Froude hover predictions are flutter-unstable** (`stable: false`, see the flutter check
+  above and docs/coupled.md): the actuator mode in air coalesces with the third blade flap mode
+  near 98 Hz through the inertial coupling of the unbalanced flap. Their periodic responses are
+  what the paper's FET method also computes, but a real rotor would not show them, and the
+  near-coalescence inflates the Froude loads, twist and the inertial-coupling effect (V3-V7).
+  That the paper's rotor was stable says that its (unpublished) blade and bender properties put
+  these modes apart; the assumed ones here do not.
 """
 
 
