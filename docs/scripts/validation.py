@@ -737,10 +737,12 @@ def render(validation: Sequence[Row], calibration: Sequence[Row], runner: Runner
     return "\n".join(parts)
 
 
-#: Hand-written interpretation, written after the run of smartrotor 0.1.0 (after the C9 re-identification) and
+#: Hand-written interpretation, written after the run of smartrotor 0.1.0 (after the C9
+#: re-identification) and
 #: kept separate from the generated tables above; re-read it if the model changes.
 NOTES = """\
-*Interpretation written for smartrotor 0.1.0 (after the C9 re-identification on half peak-to-peak and the flutter check); the tables above are regenerated
+*Interpretation written for smartrotor 0.1.0 (after the C9 re-identification on half
+peak-to-peak and the flutter check); the tables above are regenerated
 on every run, this section is not.*
 
 - **Flap amplitudes of the Mach rotor (V9, V10, V11) agree**, but these are the items closest to
