@@ -127,3 +127,12 @@ def test_circulant_solver_equals_sparse_lu():
         y_ref = spla.splu(_linear_operator(system, mesh)).solve(b)
         y = CirculantSolver(system, mesh).solve(b)
         assert np.max(np.abs(y - y_ref)) < 1e-10 * np.max(np.abs(y_ref))
+
+
+def test_unresolved_stick_slip_is_reported_not_returned_silently():
+    # a strongly sticking oscillator on a mesh too coarse to be refined: converged is False and
+    # a RuntimeWarning is raised (never a silent number)
+    system = friction_oscillator(0.8)
+    with pytest.warns(RuntimeWarning, match="not converged"):
+        sol = solve_periodic(system, n_elements=4, order=2, max_elements=8)
+    assert sol.converged is False
