@@ -41,6 +41,27 @@ from smartrotor.solve.system import PeriodicSystem
 Array = NDArray[np.float64]
 
 
+def _lagrange_basis(xi: Array, order: int) -> tuple[Array, Array]:
+    """Lagrange polynomials on ``order + 1`` equispaced nodes of [0, 1] and their d/dxi."""
+    nodes = np.linspace(0.0, 1.0, order + 1)
+    L = np.ones((len(xi), order + 1))
+    dL = np.zeros((len(xi), order + 1))
+    for a in range(order + 1):
+        others = [b for b in range(order + 1) if b != a]
+        denom = np.prod([nodes[a] - nodes[b] for b in others])
+        for b in others:
+            L[:, a] *= xi - nodes[b]
+        for c in others:
+            term = np.ones_like(xi)
+            for b in others:
+                if b != c:
+                    term *= xi - nodes[b]
+            dL[:, a] += term
+        L[:, a] /= denom
+        dL[:, a] /= denom
+    return L, dL
+
+
 @lru_cache(maxsize=16)
 def _reference_element(order: int, n_gauss: int) -> tuple[Array, Array, Array, Array]:
     """Lagrange basis on equispaced nodes of [0, 1] at Gauss points.
@@ -50,23 +71,9 @@ def _reference_element(order: int, n_gauss: int) -> tuple[Array, Array, Array, A
     xi, w : Gauss points and weights on [0, 1]
     L, dL : (n_gauss, order + 1) basis values and d/dxi
     """
-    nodes = np.linspace(0.0, 1.0, order + 1)
     x, w = np.polynomial.legendre.leggauss(n_gauss)
     xi, w = 0.5 * (x + 1.0), 0.5 * w
-    L = np.ones((n_gauss, order + 1))
-    dL = np.zeros((n_gauss, order + 1))
-    for a in range(order + 1):
-        others = [b for b in range(order + 1) if b != a]
-        denom = np.prod([nodes[a] - nodes[b] for b in others])
-        for b in others:
-            L[:, a] *= (xi - nodes[b])
-        L[:, a] /= denom
-        for c in others:
-            term = np.ones_like(xi)
-            for b in others:
-                if b != c:
-                    term *= (xi - nodes[b])
-            dL[:, a] += term / denom
+    L, dL = _lagrange_basis(xi, order)
     return xi, w, L, dL
 
 
@@ -162,22 +169,8 @@ class PeriodicSolution:
         t = np.mod(np.asarray(t, dtype=float), mesh.period)
         e = np.minimum((t / mesh.h).astype(int), mesh.n_elements - 1)
         xi = t / mesh.h - e
-        nodes = np.linspace(0.0, 1.0, mesh.order + 1)
-        L = np.ones((len(t), mesh.order + 1))
-        dL = np.zeros_like(L)
-        for a in range(mesh.order + 1):
-            others = [b for b in range(mesh.order + 1) if b != a]
-            denom = np.prod([nodes[a] - nodes[b] for b in others])
-            for b in others:
-                L[:, a] *= xi - nodes[b]
-            for c in others:
-                term = np.ones_like(xi)
-                for b in others:
-                    if b != c:
-                        term *= xi - nodes[b]
-                dL[:, a] += term
-            L[:, a] /= denom
-            dL[:, a] /= denom * mesh.h
+        L, dL = _lagrange_basis(xi, mesh.order)
+        dL = dL / mesh.h
         conn = mesh.connectivity()[e]
         basis = L if derivative == 0 else dL
         q = np.einsum("ka,kan->kn", basis, self.q[conn])
