@@ -27,7 +27,7 @@ hub:
 blade:
   mass_per_length: {value: 0.25, unit: kg/m, source: assumed, note: "Froude-scaled blade of 3-in chord (balsa/foam core, glass skin, LE weights): 0.15-0.3 kg/m"}
   flap_stiffness: {value: 10.0, unit: N*m**2, source: identified, note: "C5 (2nd flap near 3/rev at 900 rpm): gives 3.21/rev; glass-epoxy spar of a Froude model blade, EI of order 10 N m^2 (2nd flap is CF-dominated: EI 6-20 spans 3.1-3.5/rev)"}
-  torsion_stiffness: {value: 3.25, unit: N*m**2, source: identified, note: "C4 (1st torsion 5.4/rev at 900 rpm): gives 5.41/rev with the polar inertia and propeller moment below; a few N m^2, typical of a torsionally soft Froude-scaled blade"}
+  torsion_stiffness: {value: 5.84, unit: N*m**2, source: identified, note: "C4 (1st torsion 5.4/rev at 900 rpm) with the polar inertia below plus the pitch inertia of the actuator system at the flap (flap 47 mm aft of the EA, bender, balance weights); a few N m^2, typical of a torsionally soft Froude-scaled blade"}
   polar_inertia: {value: 5.7e-5, unit: kg*m, source: derived, note: "m (k_m1^2 + k_m2^2) with the mass radii below (about the elastic axis)"}
   mass_radius_flapwise: {value: 2.0, unit: mm, source: assumed, note: "thin section (12 % thick): mass concentrated near the chord line"}
   mass_radius_chordwise: {value: 15.0, unit: mm, source: assumed, note: "about 0.2c, consistent with polar_inertia"}

@@ -737,65 +737,45 @@ def render(validation: Sequence[Row], calibration: Sequence[Row], runner: Runner
     return "\n".join(parts)
 
 
-#: Hand-written interpretation, written after the run of smartrotor 0.1.0 (after the C9
-#: re-identification) and
-#: kept separate from the generated tables above; re-read it if the model changes.
+#: Hand-written interpretation, kept separate from the generated tables above; re-read it if the
+#: model changes.
 NOTES = """\
-*Interpretation written for smartrotor 0.1.0 (after the C9 re-identification on half
-peak-to-peak and the flutter check); the tables above are regenerated
-on every run, this section is not.*
+*Interpretation written by hand for smartrotor 0.1.0; it refers to the tables above, which are
+regenerated on every run. Re-read it when the model changes.*
 
-- **Flap amplitudes of the Mach rotor (V9, V10, V11) agree**, but these are the items closest to
-  the calibration: C7 (0 rpm) and C9 (no-bearing friction) fix the Mach bender and the friction
-  model, and V9/V10 only swap mu 0.41 for the paper's 0.05. V11 sits at the low end of the
-  paper's 5-10 deg (4.7-6.4 deg half peak-to-peak; 5.2-6.8 deg first harmonic), consistent with
-  the paper's own "+-5 deg can be achieved" in the abstract.
-- **Froude flap amplitude rises too little with frequency** (V1 3/rev 3.37 deg just below the
-  range; V2 4/rev 3.97 deg vs 6 deg). The model's first actuator mode is at 85 Hz (5.6/rev) at
-  900 rpm with the assumed damping 0.2, so the 4/rev (60 Hz) resonant rise the paper shows in
-  Fig. 15 is weak; the bender-flap natural frequency was not a calibration item.
-- **Blade loads and twist are too large** (V3: root shear +28 % to +107 %; V4: tip twist +397 %
-  at 1/rev, +121 % at 5/rev). Plausible causes: (i) thin-airfoil flap lift and pitching moment
-  (Theodorsen) with no flap-effectiveness reduction for gap and boundary layer (real plain flaps
-  give typically 50-70 % of thin-airfoil values); (ii) C4 calibrates the torsion *frequency*,
-  i.e. GJ/I_p, not GJ itself, and the quasi-static 1/rev twist scales with 1/GJ, so an assumed
-  GJ that is too low gives too much twist at the right frequency; the larger twist then feeds
-  lift back into the shear. The trends hold (3/rev largest because 3/rev is 0.2/rev below the
-  second flap mode at 3.21/rev; twist rises towards the 5.42/rev torsion mode).
-- **Oscillatory thrust (V5) is over-predicted** by 2.4-3.4x with rotor thrust = 2 x root shear
-  (both blades in phase). Fig. 9 speaks of "the active blade"; with one active blade the rotor
-  thrust equals one root shear (3.2-4.6 N), still +21 % to +71 % above the test 2.67 N. The
-  ratio to steady thrust (13 %) is closer because the steady thrust is also 7 % high (C3).
-- **Coupling effects (V6, V7)**: the aerodynamic coupling has the right sign and size (+9.6 %
-  vs +7.4 %, outside the demanding +-20 % band). The inertial coupling of the unbalanced flap
-  has the *opposite sign* (-21.8 % vs +11.5 %): at 3/rev the drive sits just below the second
-  flap mode (3.21/rev), where the phase of the blade's flap acceleration at the flap station,
-  and so the sign of the inertial moment on the flap, changes across the resonance; a second
-  flap mode slightly below 3/rev in the paper's model would flip it. With the mass-balanced
-  flap the model still shows +5.9 % (paper: no effect). This residual is worth checking in
-  `smartrotor.coupled`: with the flap c.g. on the hinge, what remains is the flap's rotary
-  inertia driven by blade twist acceleration and the bender's own mass carried by the blade;
-  the paper's statement suggests it neglected (or found negligible) both.
-- **V8 agrees**: lift-only and moment-only shears are 171 deg apart, and the combined shear is
-  0.29 of the smaller one.
-- **V12**: the amplitude-vs-arm curve is flat near its maximum (60 mil: 5.96 deg, 80 mil:
-  5.67 deg, -5 %); the model's optimum (60 mil) is 25 % shorter than the paper's 80 mil. The
-  optimum is the impedance match between bender tip stiffness and the flap's hinge-moment
-  stiffness (aerodynamic + centrifugal + friction) seen through the arm, so too stiff an
-  assumed external load moves it to shorter arms.
-- **V13 passes by construction**: the bender model is linear in voltage, and the 3:1 waveform
-  has exactly twice the peak-to-peak of the pure sine, so every ratio is 2.00. It checks the
-  drive implementation, not the physics (the paper's test would also include nonlinear d31).
-- **Amplitude definition matters with friction**: half peak-to-peak (used here, the paper's
-  definition) and first-harmonic amplitudes differ by up to 20 % in sticking cases (C9: 3.2 vs
-  3.9 deg); the configuration is calibrated on half peak-to-peak, like this report.
-- **The Froude hover predictions are flutter-unstable** (`stable: false`, see the flutter check
-  above and docs/coupled.md): the actuator mode in air coalesces with the third blade flap mode
-  near 98 Hz through the inertial coupling of the unbalanced flap. Their periodic responses are
-  what the paper's FET method also computes, but a real rotor would not show them, and the
-  near-coalescence inflates the Froude loads, twist and the inertial-coupling effect (V3-V7).
-  That the paper's rotor was stable says that its (unpublished) blade and bender properties put
-  these modes apart; the assumed ones here do not.
+- **Mach flap amplitudes (V9, V10, V11) agree**, but they are the items closest to the
+  calibration: C7 and C9 fix the Mach bender and the no-bearing friction; V9/V10 only swap the
+  friction coefficient for the paper's 0.05 and the bearing's contact annulus. V11 sits at the low
+  end of the paper's 5-10 deg, consistent with the paper's own "+-5 deg can be achieved".
+- **The Froude hover predictions are flutter-unstable** (see the flutter check above and
+  docs/coupled.md): the actuator mode in air couples with blade torsion (5.4/rev) and the third
+  flap mode (6.55/rev) through the inertia of the unbalanced flap (c.g. 0.2 in aft of the hinge,
+  47 mm aft of the elastic axis). The periodic responses in the tables are what the paper's FET
+  method computes, but a real rotor would not show them; the closeness to flutter inflates the
+  Froude loads, twist and coupling effects (V3-V8). The paper's rotor was stable, so its
+  unpublished blade and bender properties put these modes apart; the assumed ones here do not.
+- **Froude flap amplitude rises too little with frequency** (V2): the model's first actuator mode
+  at 900 rpm is above 5/rev in air, so the 4/rev resonant rise of the paper's Fig. 15 is weak.
+  The bender-flap natural frequency was not a calibration item.
+- **Blade loads and twist are too large** (V3, V4, V5). Besides the flutter proximity: (i)
+  thin-airfoil flap lift and moment with no flap-effectiveness reduction for gap and boundary
+  layer (real plain flaps reach 50-70 % of thin-airfoil values); (ii) C4 fixes the torsion
+  frequency, i.e. GJ over the pitch inertia, not GJ itself, and the twist scales with 1/GJ.
+  Rotor thrust is counted as n_blades x root shear (both blades actuated in phase); with one
+  active blade (the paper's Fig. 9 speaks of "the active blade") it would be half.
+- **Coupling effects (V6, V7)**: the aerodynamic coupling has the paper's sign and size. The
+  inertial coupling of the unbalanced flap has the opposite sign at 3/rev, just below the second
+  flap mode (3.21/rev) where the phase of the blade's acceleration at the flap turns; with the
+  flap mass balanced the residual comes from the flap's rotary inertia and the bender's mass
+  carried by the blade, which the paper appears to neglect.
+- **V12**: the amplitude-vs-arm curve is flat near its maximum; the optimum is the impedance
+  match between bender tip stiffness and the external hinge stiffness seen through the arm, so a
+  too-stiff external load (thin-airfoil hinge moments) moves it to shorter arms.
+- **V13 passes by construction**: the bender model is linear in voltage and the 3:1 waveform has
+  exactly twice the peak-to-peak of the pure sine; it checks the drive, not the physics.
+- **Amplitude definition matters with friction**: half peak-to-peak (used here, the paper's "+-")
+  and first-harmonic amplitudes differ by up to 20 % where the flap sticks (C9); the
+  configuration is calibrated on half peak-to-peak, like this report.
 """
 
 

@@ -227,13 +227,52 @@ def rotor_mesh(rotor: Rotor, n_elements: int | None = None) -> tuple[Array, tupl
     return nodes, kinds
 
 
+def actuator_pitch_inertia(rotor: Rotor) -> float:
+    """Pitch inertia about the elastic axis of the actuator system carried by the blade [kg m^2].
+
+    The actuator added mass (``actuator_added_mass_fraction`` of the blade mass, paper
+    sec. II.A, III.D.2) is the flap, the bender and the leading-edge weights that mass balance the
+    section (sec. V.B).  Taken as rigidly attached: the flap (mass M, c.g. D aft of the elastic
+    axis, own inertia I_cg) contributes ``M D^2 + I_cg``, the bender ``int m x_b^2 dx``; the
+    balance weights, the rest of the added mass, sit ahead of the axis where they cancel the static
+    moment of flap and bender, and add ``m_b x_b^2``.  (The flap's motion relative to the blade is
+    the coupled model's business.)
+    """
+    from smartrotor.hinge import hinge_offset_from_feathering_axis
+    from smartrotor.structure.bender import bender_profile
+
+    f = rotor.flap
+    d = hinge_offset_from_feathering_axis(rotor) + f.cg_aft_of_hinge
+    inertia = f.mass * d**2 + max(f.inertia_about_hinge - f.mass * f.cg_aft_of_hinge**2, 0.0)
+    prof = bender_profile(rotor)
+    x0 = rotor.bender.root_aft_of_elastic_axis
+    gx, gw = gauss_points(6)
+    m_b = s_b = i_b = 0.0
+    for lo, hi in zip(prof.breaks[:-1], prof.breaks[1:], strict=True):
+        x = lo + gx * (hi - lo)
+        m = prof.mass(x) * gw * (hi - lo)
+        m_b += float(np.sum(m))
+        s_b += float(np.sum(m * (x0 + x)))
+        i_b += float(np.sum(m * (x0 + x) ** 2))
+    inertia += i_b
+    blade_mass = rotor.blade.mass_per_length * (rotor.rotor.radius - rotor.hub.root_offset
+                                                - rotor.hub.root_element_length)
+    balance = rotor.blade.actuator_added_mass_fraction * blade_mass - f.mass - m_b
+    static = f.mass * d + s_b
+    if balance > 0 and static > 0:
+        inertia += static**2 / balance
+    return inertia
+
+
 def rotor_sections(rotor: Rotor, n_elements: int | None = None) -> BladeSections:
     """Section properties of a configured rotor blade on :func:`rotor_mesh`.
 
     The actuator added mass is ``actuator_added_mass_fraction`` times the mass of the blade
-    outboard of the root element, spread over the actuator element (balanced on the elastic axis,
-    translational inertia only: paper sec. III.D.2 increases "the mass per unit length of the
-    spatial element that contains the actuator").  The root element's propeller inertia uses the
+    outboard of the root element, spread over the actuator element (paper sec. III.D.2 increases
+    "the mass per unit length of the spatial element that contains the actuator"), balanced on the
+    elastic axis, with the pitch inertia of :func:`actuator_pitch_inertia` (the flap 47 mm aft of
+    the axis on the Froude blade carries more pitch inertia than the blade element it sits in).
+    The root element's propeller inertia uses the
     blade's ratio ``(k_m2^2 - k_m1^2)/(k_m1^2 + k_m2^2)`` times its pitch inertia.
     """
     nodes, kinds = rotor_mesh(rotor, n_elements)
@@ -249,15 +288,22 @@ def rotor_sections(rotor: Rotor, n_elements: int | None = None) -> BladeSections
     added = np.zeros(n)
     blade_mass = blade.mass_per_length * (rotor.rotor.radius - nodes[1])
     act = kinds.index("actuator")
-    added[act] = blade.actuator_added_mass_fraction * blade_mass / (nodes[act + 1] - nodes[act])
+    length = nodes[act + 1] - nodes[act]
+    added[act] = blade.actuator_added_mass_fraction * blade_mass / length
+    polar = pick(hub.root_polar_inertia, blade.polar_inertia)
+    propeller = pick(hub.root_polar_inertia * prop_ratio,
+                     blade.mass_per_length * (km2**2 - km1**2))
+    if blade.actuator_added_mass_fraction > 0:
+        extra = actuator_pitch_inertia(rotor) / length   # chordwise offsets: propeller too
+        polar[act] += extra
+        propeller[act] += extra
     sections = BladeSections(
         nodes=nodes,
         mass_per_length=pick(hub.root_mass_per_length, blade.mass_per_length),
         flap_stiffness=pick(hub.root_flap_stiffness, blade.flap_stiffness),
         torsion_stiffness=pick(hub.root_torsion_stiffness, blade.torsion_stiffness),
-        polar_inertia=pick(hub.root_polar_inertia, blade.polar_inertia),
-        propeller_inertia=pick(hub.root_polar_inertia * prop_ratio,
-                               blade.mass_per_length * (km2**2 - km1**2)),
+        polar_inertia=polar,
+        propeller_inertia=propeller,
         cg_aft_of_elastic_axis=pick(0.0, blade.cg_aft_of_elastic_axis),
         added_mass_per_length=added,
         kinds=kinds,
