@@ -334,8 +334,9 @@ def _friction_operators(system: PeriodicSystem, mesh: TimeMesh) -> tuple[sp.csc_
 
 
 def _solve_friction(v_lin: Array, h: Array, magnitude: Array, eps_relative: float,
-                    tol: float = 1e-8, max_iter: int = 60) -> tuple[Array, float, bool, int,
-                                                                   float]:
+                    tol: float = 1e-8, max_iter: int = 60,
+                    start: tuple[Array, float] | None = None) -> tuple[Array, float, bool, int,
+                                                                       float]:
     """Coulomb friction at the Gauss points: ``phi = |h_f| sgn(v)``, ``v = v_lin - H phi``.
 
     The friction moments ``phi`` and the rubbing rates ``v`` at the Gauss points are linked by the
@@ -346,16 +347,33 @@ def _solve_friction(v_lin: Array, h: Array, magnitude: Array, eps_relative: floa
     sticks), with continuation: ``eps`` starts at 0.3 of the frictionless peak rate and shrinks
     tenfold per stage down to ``eps_relative`` times the peak sliding rate of the solution.
 
+    ``start = (phi0, eps0)`` warm-starts the iterations at ``eps0`` (e.g. from a coarser mesh); if
+    that fails, the full continuation from ``phi = 0`` is run.
+
     Returns
     -------
     phi, eps, converged, iterations, residual
         ``residual`` is the largest ``|g|/|h_f|`` of the last Newton iterate.
     """
-    phi = np.zeros_like(v_lin)
+    if start is not None:
+        out = _solve_friction_from(v_lin, h, magnitude, eps_relative, tol, max_iter, *start)
+        if out[2]:
+            return out
+        cold = _solve_friction_from(v_lin, h, magnitude, eps_relative, tol, max_iter,
+                                    np.zeros_like(v_lin), None)
+        return cold[:3] + (cold[3] + out[3],) + cold[4:]
+    return _solve_friction_from(v_lin, h, magnitude, eps_relative, tol, max_iter,
+                                np.zeros_like(v_lin), None)
+
+
+def _solve_friction_from(v_lin: Array, h: Array, magnitude: Array, eps_relative: float,
+                         tol: float, max_iter: int, phi: Array,
+                         eps: float | None) -> tuple[Array, float, bool, int, float]:
+    """Newton iterations with continuation from ``phi`` at width ``eps`` (None: cold start)."""
     peak = max(float(np.max(np.abs(v_lin))), 1e-300)
     floor = 1e-12 * peak
     iterations = 0
-    eps = 0.3 * peak
+    eps = 0.3 * peak if eps is None else eps
     while True:
         converged = False
         res = np.inf
@@ -387,7 +405,8 @@ def _solve_friction(v_lin: Array, h: Array, magnitude: Array, eps_relative: floa
 
 
 def solve_fet(system: PeriodicSystem, n_elements: int = 8, order: int = 5,
-              n_gauss: int | None = None, eps_relative: float = 1e-3) -> PeriodicSolution:
+              n_gauss: int | None = None, eps_relative: float = 1e-3,
+              warm_start: PeriodicSolution | None = None) -> PeriodicSolution:
     """Periodic response of ``system`` by finite elements in time.
 
     Parameters
@@ -405,6 +424,9 @@ def solve_fet(system: PeriodicSystem, n_elements: int = 8, order: int = 5,
         :func:`_solve_friction`); the width used is returned as
         ``PeriodicSolution.friction_eps`` so the time-marching reference solves the same
         equations.
+    warm_start : PeriodicSolution, optional
+        A solution of the same system (e.g. on a coarser mesh) whose friction moments start the
+        Newton iterations (used by :func:`solve_periodic`).
 
     Returns
     -------
@@ -433,13 +455,31 @@ def solve_fet(system: PeriodicSystem, n_elements: int = 8, order: int = 5,
     h = np.asarray(d_op @ response)                         # rates per unit friction moment
     ng = fmesh.n_elements * fmesh.n_gauss
     magnitude = np.repeat([fr.magnitude for fr in system.friction], ng)
-    phi, eps, converged, iterations, res = _solve_friction(v_lin, h, magnitude, eps_relative)
+    start = None
+    if warm_start is not None and len(warm_start.friction_eps) == len(system.friction):
+        tg = _gauss_times(fmesh)
+        rates = np.concatenate(_rates(system, warm_start, tg))
+        eps0 = float(np.max(warm_start.friction_eps))
+        start = (magnitude * np.tanh(rates / eps0), eps0)
+    phi, eps, converged, iterations, res = _solve_friction(v_lin, h, magnitude, eps_relative,
+                                                           start=start)
     y = y_lin - response @ phi
     if not converged:
         warnings.warn(f"FET friction iterations did not converge (residual {res:.2e})",
                       RuntimeWarning, stacklevel=2)
     eps_terms = np.full(len(system.friction), eps)
     return _solution(mesh, y, n, m, converged, iterations, float(res), eps_terms)
+
+
+def _gauss_times(mesh: TimeMesh) -> Array:
+    """Gauss times of a mesh, element by element (the order of the friction unknowns)."""
+    return mesh.quadrature()[0].ravel()
+
+
+def _rates(system: PeriodicSystem, sol: PeriodicSolution, t: Array) -> list[Array]:
+    """Rubbing rates ``s . q'`` of each friction term at times ``t``."""
+    qdot, _ = sol.evaluate(t, derivative=1)
+    return [qdot @ np.asarray(fr.selector, dtype=float) for fr in system.friction]
 
 
 def _solution(mesh: TimeMesh, y: Array, n: int, m: int, converged: bool, iterations: int,
@@ -485,7 +525,8 @@ def solve_periodic(system: PeriodicSystem, n_elements: int = 8, order: int = 5,
         ne *= 2
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
-            finer = solve_fet(system, ne, order, **kwargs)
+            finer = solve_fet(system, ne, order, warm_start=sol if sol.converged else None,
+                              **kwargs)
         a0 = sel @ sol.harmonic("q", 1)
         a1 = sel @ finer.harmonic("q", 1)
         change = float(np.max(np.abs(a1 - a0) / np.maximum(np.abs(a1), 1e-3 * scale + 1e-300)))
