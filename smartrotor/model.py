@@ -107,14 +107,21 @@ def condition_from_args(rotor: Rotor, rpm: float, excitation_hz: float | None = 
 
 
 def solve_model(model: CoupledModel, solver: str = "fet"):
-    """Periodic solution of an assembled model with the chosen solver."""
+    """Periodic solution of an assembled model with the chosen solver.
+
+    The time-marching reference integrates from rest until the response repeats; an unstable
+    (fluttering) system has no such state, so it is then stopped after 40 periods and reported
+    as not converged instead of running for minutes.
+    """
     if solver == "fet":
         an = model.rotor.analysis
         return solve_periodic(model.system, an.n_time_elements, an.time_element_order)
     if solver == "time-marching":
         fet = solve_periodic(model.system) if model.system.friction else None
         eps = fet.friction_eps if fet is not None else None
-        return solve_marching(model.system, friction_eps=eps)
+        unstable = stability(model.system)[0] > 0
+        return solve_marching(model.system, friction_eps=eps,
+                              max_periods=40 if unstable else 400)
     raise InputError(f"solver must be one of {', '.join(SOLVERS)} (got {solver!r})")
 
 

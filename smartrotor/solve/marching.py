@@ -116,18 +116,29 @@ def solve_marching(system: PeriodicSystem, friction_eps: Array | None = None,
     period = system.period
     z = np.zeros(size)
     converged = False
+    diverging = False
     periods = 0
+    first_norm = None
     while periods < max_periods:
         periods += 1
         sol = solve_ivp(rhs, (0.0, period), z, method=method, jac=jac, rtol=rtol, atol=atol,
                         dense_output=True)
         z_end = sol.y[:, -1]
-        change = np.linalg.norm(z_end - z) / max(np.linalg.norm(z_end), 1e-300)
+        norm = np.linalg.norm(z_end)
+        change = np.linalg.norm(z_end - z) / max(norm, 1e-300)
         z = z_end
         if change < periodic_tol:
             converged = True
             break
-    if not converged:
+        first_norm = norm if first_norm is None else first_norm
+        if not np.isfinite(norm) or norm > 1e4 * max(first_norm, 1e-300):
+            diverging = True
+            break
+    if diverging:
+        warnings.warn(f"time marching diverges after {periods} periods (the response grows "
+                      "10^4-fold): the system is unstable and has no periodic steady state",
+                      RuntimeWarning, stacklevel=2)
+    elif not converged:
         warnings.warn(f"time marching not periodic after {max_periods} periods",
                       RuntimeWarning, stacklevel=2)
     t = np.arange(samples) * period / samples

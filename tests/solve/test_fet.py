@@ -136,3 +136,12 @@ def test_unresolved_stick_slip_is_reported_not_returned_silently():
     with pytest.warns(RuntimeWarning, match="not converged"):
         sol = solve_periodic(system, n_elements=4, order=2, max_elements=8)
     assert sol.converged is False
+
+
+def test_marching_stops_on_an_unstable_system():
+    # negative damping: no periodic steady state; the reference says so instead of returning
+    system = PeriodicSystem(np.eye(1), np.array([[-0.5]]), np.array([[4.0]]),
+                            lambda t: np.cos(t)[:, None], period=2 * np.pi)
+    with pytest.warns(RuntimeWarning, match="diverges"):
+        sol = solve_marching(system, max_periods=200)
+    assert sol.converged is False and sol.periods < 200
