@@ -25,7 +25,7 @@ def test_predict_linear(benchmark, mach):
 
 def test_predict_default_with_friction(benchmark, mach):
     """Mach hover 4/rev with the thrust bearing (Coulomb friction, mesh refinement)."""
-    benchmark(predict, mach, rpm=2000, harmonic=4, collective_deg=6)
+    benchmark(predict, mach, rpm=2000, harmonic=4, collective_deg=6, ac_bias=3)
 
 
 def test_sweep_100_points(benchmark, mach):

@@ -16,6 +16,8 @@ __all__ = [
     "SmartrotorError",
     "__version__",
     "load_rotor",
+    "predict",
+    "predict_sweep",
 ]
 
 
@@ -27,3 +29,17 @@ def load_rotor(name_or_path):
     from smartrotor.config import load_rotor as _load
 
     return _load(name_or_path)
+
+
+def predict(rotor, **kwargs):
+    """Predict the coupled response at one test point; see :func:`smartrotor.model.predict`."""
+    from smartrotor.model import predict as _predict
+
+    return _predict(rotor, **kwargs)
+
+
+def predict_sweep(rotor, points, **common):
+    """Predict many test points; see :func:`smartrotor.model.predict_sweep`."""
+    from smartrotor.model import predict_sweep as _sweep
+
+    return _sweep(rotor, points, **common)

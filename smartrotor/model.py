@@ -81,7 +81,7 @@ def _phase_deg(c: complex, ref: complex) -> float:
 
 def condition_from_args(rotor: Rotor, rpm: float, excitation_hz: float | None = None,
                         harmonic: float | None = None, voltage_rms: float | None = None,
-                        ac_bias: float | None = None, collective_deg: float = 0.0,
+                        ac_bias: float = 1.0, collective_deg: float = 0.0,
                         environment: str = "hover", pressure_mbar: float | None = None,
                         bearing: bool | None = None, coupling: str = "full",
                         flap_loads: str = "full") -> Condition:
@@ -97,7 +97,7 @@ def condition_from_args(rotor: Rotor, rpm: float, excitation_hz: float | None = 
             raise InputError("a harmonic of the rotor speed needs rpm > 0; give excitation_hz")
         excitation_hz = harmonic * rpm / 60.0
     v = rotor.drive.rated_voltage_rms if voltage_rms is None else voltage_rms
-    n = rotor.drive.ac_bias if ac_bias is None else ac_bias
+    n = ac_bias
     pressure = None if pressure_mbar is None else 100.0 * pressure_mbar
     return Condition(omega=rpm * 2 * math.pi / 60.0, excitation_hz=float(excitation_hz),
                      voltage_rms=float(v), ac_bias=float(n),
@@ -127,7 +127,7 @@ def solve_model(model: CoupledModel, solver: str = "fet"):
 
 def predict(rotor: Rotor | str, rpm: float, excitation_hz: float | None = None,
             harmonic: float | None = None, voltage_rms: float | None = None,
-            ac_bias: float | None = None, collective_deg: float = 0.0,
+            ac_bias: float = 1.0, collective_deg: float = 0.0,
             environment: str = "hover", bearing: bool | None = None, mu: float | None = None,
             zeta: float | None = None, linkage_mil: float | None = None,
             coupling: str = "full", flap_loads: str = "full", mass_balanced: bool = False,
@@ -147,8 +147,8 @@ def predict(rotor: Rotor | str, rpm: float, excitation_hz: float | None = None,
         Drive frequency as a multiple of the rotor speed [per rev].
     voltage_rms : float, optional
         Rms of the drive sine [V] (default: the configuration's rated voltage).
-    ac_bias : float, optional
-        Ac-bias amplification N (default: the configuration's; 1 = pure sine).
+    ac_bias : float
+        Ac-bias amplification N (default 1 = pure sine; the Mach tests used 3).
     collective_deg : float
         Collective pitch [deg].
     environment : {"hover", "vacuum"}

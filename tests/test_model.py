@@ -52,7 +52,7 @@ def test_c2_froude_900rpm_amplitude(froude):
 
 @pytest.mark.slow
 def test_c7_c8_c9_mach_vacuum_without_bearing(mach):
-    kw = dict(rotor=mach, excitation_hz=10, environment="vacuum", bearing=False)
+    kw = dict(rotor=mach, excitation_hz=10, environment="vacuum", bearing=False, ac_bias=3)
     c7 = quiet(rpm=0, **kw).flap_half_peak_to_peak_deg
     c8 = quiet(rpm=900, **kw).flap_half_peak_to_peak_deg
     c9 = quiet(rpm=2000, **kw)
@@ -80,8 +80,9 @@ def _fet_and_marching(rotor, **kw):
 @pytest.mark.parametrize(
     "name, kw",
     [
-        ("mach", dict(rpm=2000, excitation_hz=10, environment="vacuum", bearing=False)),
-        ("mach", dict(rpm=2000, harmonic=4, collective_deg=6)),
+        ("mach", dict(rpm=2000, excitation_hz=10, environment="vacuum", bearing=False,
+                      ac_bias=3)),
+        ("mach", dict(rpm=2000, harmonic=4, collective_deg=6, ac_bias=3)),
     ],
 )
 def test_fet_matches_time_marching(name, kw):
@@ -195,6 +196,16 @@ def test_bad_inputs_get_clear_errors(mach, kw, phrase):
     args.update(kw)
     with pytest.raises(InputError, match=phrase):
         predict(**args)
+
+
+def test_package_level_entry_points(mach):
+    import smartrotor
+
+    p = smartrotor.predict(smartrotor.load_rotor("mach"), rpm=2000, excitation_hz=10,
+                           voltage_rms=95, environment="vacuum", mu=0)
+    assert p.parameters["ac_bias"] == 1.0           # the contract's default: a pure sine
+    assert smartrotor.predict_sweep(mach, [dict(rpm=2000, excitation_hz=10, mu=0,
+                                                environment="vacuum")])[0].converged
 
 
 def test_exactly_one_of_frequency_and_harmonic(mach):

@@ -298,8 +298,9 @@ def _all_converged(ps: Sequence[Prediction]) -> bool:
 
 FROUDE_900 = dict(rotor="froude", rpm=900.0)
 FROUDE_900_6DEG = dict(rotor="froude", rpm=900.0, collective_deg=6.0)
-MACH_2000_VAC = dict(rotor="mach", rpm=2000.0, environment="vacuum", bearing=True)
-MACH_2000_HOVER = dict(rotor="mach", rpm=2000.0, collective_deg=6.0, bearing=True)
+MACH_2000_VAC = dict(rotor="mach", rpm=2000.0, environment="vacuum", bearing=True, ac_bias=3.0)
+MACH_2000_HOVER = dict(rotor="mach", rpm=2000.0, collective_deg=6.0, bearing=True,
+                       ac_bias=3.0)
 HARMONICS = (1, 2, 3, 4, 5)
 #: V12 sweep: linkage arm [mil] and the representative condition (declared up front).
 V12_ARMS_MIL = tuple(range(40, 161, 10))
@@ -584,7 +585,8 @@ def item_c4_c5(r: Runner) -> list[Row]:
 
 def item_c7_c8_c9(r: Runner) -> list[Row]:
     """C7 (0 rpm +-10 deg), C8 (no significant loss to 900 rpm), C9 (2000 rpm +-3.2 deg)."""
-    base = dict(rotor="mach", excitation_hz=10.0, environment="vacuum", bearing=False)
+    base = dict(rotor="mach", excitation_hz=10.0, environment="vacuum", bearing=False,
+                ac_bias=3.0)
     p0 = r.predict(**base, rpm=0.0)
     p9 = r.predict(**base, rpm=900.0)
     p20 = r.predict(**base, rpm=2000.0)

@@ -30,8 +30,8 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
     drive.add_argument("--harmonic", type=finite_float, help="drive frequency [per rev]")
     p.add_argument("--voltage-rms", type=finite_float, required=True,
                    help="rms of the drive sine [V]")
-    p.add_argument("--ac-bias", type=finite_float, default=None,
-                   help="ac-bias amplification N (1 = pure sine; default: the rotor's)")
+    p.add_argument("--ac-bias", type=finite_float, default=1.0,
+                   help="ac-bias amplification N (default 1 = pure sine)")
     p.add_argument("--collective-deg", type=finite_float, default=0.0,
                    help="collective pitch [deg]")
     p.add_argument("--environment", choices=ENVIRONMENTS, default="hover")
