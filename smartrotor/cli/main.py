@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import importlib.util
+import os
 import sys
 from collections.abc import Sequence
 
@@ -61,7 +62,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     except SmartrotorError as exc:
         print(f"smartrotor {args.command}: error: {exc}", file=sys.stderr)
         return 2
-    emit(result, getattr(args, "json", False))
+    try:
+        emit(result, getattr(args, "json", False))
+        sys.stdout.flush()
+    except BrokenPipeError:  # e.g. `smartrotor ... | head`: the reader has gone, not an error
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
     return 0
 
 
