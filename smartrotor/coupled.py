@@ -323,15 +323,25 @@ def assemble(rotor: Rotor | str, condition: Condition) -> CoupledModel:
     if cond.coupling in ("full", "inertial"):
         f = rotor.flap
         s_flap = f.mass * f.cg_aft_of_hinge
-        i_cg = f.inertia_about_hinge - f.mass * f.cg_aft_of_hinge**2
         x_h = hinge_offset_from_feathering_axis(rotor)
-        # flap: delta equation gets -S w'' + (S (x_h + x_cg) - I_cg) phi''
-        m_flap = np.outer(r_delta, -s_flap * w_row + (s_flap * (x_h + f.cg_aft_of_hinge)
-                                                      - i_cg) * p_row)
-        m_bender = np.outer(phi_a.T @ t1, w_row) - np.outer(phi_a.T @ t2, p_row)
-        m_ab = m_flap + m_bender
+        # flap element xi aft of the hinge: z = w - (x_h + xi) phi - xi delta, so the delta
+        # equation gets -S w'' + (S x_h + I_delta) phi''  (int (x_h + xi) xi dm)
+        j_flap = s_flap * x_h + f.inertia_about_hinge
+        a1, a2 = phi_a.T @ t1, phi_a.T @ t2
+        m_ab = (np.outer(r_delta, -s_flap * w_row + j_flap * p_row)
+                + np.outer(a1, w_row) - np.outer(a2, p_row))
         M[ia, ib] += m_ab
         M[ib, ia] += m_ab.T
+        # the same kinetic energy in the rotating frame also has a centrifugal potential
+        # -1/2 Omega^2 (r^2 + y^2): (a) a mass displaced vertically by z on a blade of slope w'
+        # moves inboard by z w' (V = Omega^2 r_f z w', like the blade's -Omega^2 m x_I r w' phi);
+        # (b) pitch and flap rotations shorten the chordwise distance (the propeller terms):
+        # V = Omega^2 (S x_h + I_delta) phi delta - Omega^2 phi int m x_b w_b
+        dw_row = ip.dw @ phi_b
+        k_ab = omega**2 * (r_f * (np.outer(a1, dw_row) - s_flap * np.outer(r_delta, dw_row))
+                           + j_flap * np.outer(r_delta, p_row) - np.outer(a2, p_row))
+        K[ia, ib] += k_ab
+        K[ib, ia] += k_ab.T
 
     # ---- flap unsteady aerodynamics (eqs. 1-14), loads on the actuator and the blade (eq. 29)
     flap_aero = None

@@ -115,6 +115,8 @@ def load_rows(model: CoupledModel, trim: HoverTrim | None = None) -> LoadRows:
     arm = model.rotor.flap_radius - r0
     ra[0] += rel
     ra[1] += arm * rel
+    # centrifugal pull-back of the flap's and bender's vertical displacement relative to the blade
+    rq[1] += omega**2 * model.rotor.flap_radius * rel
 
     if model.flap_aero is not None and omega > 0:
         atm = model.atmosphere

@@ -767,9 +767,9 @@ regenerated on every run. Re-read it when the model changes.*
   active blade (the paper's Fig. 9 speaks of "the active blade") it would be half.
 - **Coupling effects (V6, V7)**: the aerodynamic coupling has the paper's sign and size. The
   inertial coupling of the unbalanced flap has the opposite sign at 3/rev, just below the second
-  flap mode (3.21/rev) where the phase of the blade's acceleration at the flap turns; with the
-  flap mass balanced the residual comes from the flap's rotary inertia and the bender's mass
-  carried by the blade, which the paper appears to neglect.
+  flap mode (3.21/rev) where the phase of the blade's acceleration at the flap turns (and close
+  to the flutter boundary). With the flap mass balanced the inertial coupling has almost no
+  effect, as the paper says.
 - **V12**: the amplitude-vs-arm curve is flat near its maximum; the optimum is the impedance
   match between bender tip stiffness and the external hinge stiffness seen through the arm, so a
   too-stiff external load (thin-airfoil hinge moments) moves it to shorter arms.
