@@ -27,6 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from smartrotor.aero.indicial import load_scaling
 from smartrotor.aero.theodorsen import flap_constants, hinge_position
 from smartrotor.errors import InputError
 
@@ -141,7 +142,6 @@ def dimensional_derivatives(
         raise InputError(f"density, velocity and chord must be positive, got {vals}")
     V, c = float(velocity), float(chord)
     b = c / 2.0
-    qd = 0.5 * density * V * V
-    rows = np.array([qd * c, qd * c * c, qd * c * c]).reshape(3, 1)
+    rows = load_scaling(density, V, c).reshape(3, 1)
     cols = np.array([1.0, 1.0 / V, b / V, b / V**2, b * b / V**2])
     return derivs.matrix * rows * cols
