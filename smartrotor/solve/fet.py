@@ -153,6 +153,9 @@ class PeriodicSolution:
         Final relative residual norm.
     friction_eps : ndarray
         Regularisation widths of ``sgn`` used for each friction term (rate units).
+    frictionless_amplitude : ndarray
+        First-harmonic amplitude of each rubbing coordinate without friction (the linear solution
+        the friction iterations start from); empty without friction.
     """
 
     mesh: TimeMesh
@@ -162,6 +165,7 @@ class PeriodicSolution:
     iterations: int
     residual: float
     friction_eps: Array
+    frictionless_amplitude: Array = dataclasses.field(default_factory=lambda: np.zeros(0))
 
     def evaluate(self, t: Array, derivative: int = 0) -> tuple[Array, Array]:
         """Interpolate ``q`` (or its first derivative) and ``x`` at arbitrary times ``t``."""
@@ -468,7 +472,10 @@ def solve_fet(system: PeriodicSystem, n_elements: int = 8, order: int = 5,
         warnings.warn(f"FET friction iterations did not converge (residual {res:.2e})",
                       RuntimeWarning, stacklevel=2)
     eps_terms = np.full(len(system.friction), eps)
-    return _solution(mesh, y, n, m, converged, iterations, float(res), eps_terms)
+    sol = _solution(mesh, y, n, m, converged, iterations, float(res), eps_terms)
+    sel = np.array([np.asarray(fr.selector, dtype=float) for fr in system.friction])
+    free = np.abs(sel @ _solution(mesh, y_lin, n, m, True, 0, 0.0).harmonic("q", 1))
+    return dataclasses.replace(sol, frictionless_amplitude=free)
 
 
 def _gauss_times(mesh: TimeMesh) -> Array:
@@ -516,10 +523,10 @@ def solve_periodic(system: PeriodicSystem, n_elements: int = 8, order: int = 5,
     sol = solve_fet(system, n_elements, order, **kwargs)
     if not any(fr.magnitude > 0 for fr in system.friction):
         return sol
-    sel = np.array([np.asarray(fr.selector, dtype=float) for fr in system.friction])
+    sel = np.array([np.asarray(fr.selector, dtype=float) for fr in system.friction
+                    if fr.magnitude > 0])
     # scale of the rubbing coordinates without friction: a flap that sticks converges to ~0
-    free = dataclasses.replace(system, friction=())
-    scale = np.abs(sel @ solve_fet(free, n_elements, order, **kwargs).harmonic("q", 1))
+    scale = sol.frictionless_amplitude
     ne = n_elements
     while ne * 2 <= max_elements:
         ne *= 2
@@ -534,5 +541,4 @@ def solve_periodic(system: PeriodicSystem, n_elements: int = 8, order: int = 5,
         if change < refine_tol and finer.converged:
             return sol
     warnings.warn(f"FET time mesh not converged at {ne} elements", RuntimeWarning, stacklevel=2)
-    return PeriodicSolution(sol.mesh, sol.q, sol.x, False, sol.iterations, sol.residual,
-                            sol.friction_eps)
+    return dataclasses.replace(sol, converged=False)
