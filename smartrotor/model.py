@@ -41,7 +41,12 @@ SOLVERS = ("fet", "time-marching")
 
 @dataclass(frozen=True)
 class Prediction:
-    """Result of one prediction (attributes named as the JSON keys of ``smartrotor predict``)."""
+    """Result of one prediction (attributes named as the JSON keys of ``smartrotor predict``).
+
+    ``stable`` is False if the linear coupled system has a growing mode (flutter,
+    ``max_growth_rate_1_per_s`` > 0) or the periodic solution with friction is unstable
+    (``periodic_orbit_stable`` False); either way the response would not be observed.
+    """
 
     flap_amplitude_deg: float
     flap_phase_deg: float
@@ -60,6 +65,7 @@ class Prediction:
     environment: str
     converged: bool
     stable: bool
+    periodic_orbit_stable: bool
     max_growth_rate_1_per_s: float
     least_stable_mode_hz: float
     solver: str
@@ -238,6 +244,7 @@ def _prediction(model: CoupledModel, sol, solver: str, cache: dict | None = None
         warnings.warn(f"the coupled system is unstable (flutter): a mode at {mode_hz:.4g} Hz grows "
                       f"at {growth:.3g} 1/s; the periodic response would not be observed",
                       RuntimeWarning, stacklevel=3)
+    orbit_stable = bool(getattr(sol, "orbit_stable", True))
     mesh = getattr(sol, "mesh", None)
     return Prediction(
         flap_amplitude_deg=math.degrees(abs(delta1)),
@@ -256,7 +263,8 @@ def _prediction(model: CoupledModel, sol, solver: str, cache: dict | None = None
         rpm=cond.omega * 60 / (2 * math.pi),
         environment=cond.environment,
         converged=converged,
-        stable=growth <= 0,
+        stable=bool(growth <= 0 and orbit_stable),
+        periodic_orbit_stable=orbit_stable,
         max_growth_rate_1_per_s=growth,
         least_stable_mode_hz=mode_hz,
         solver=solver,

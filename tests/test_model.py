@@ -96,29 +96,35 @@ def test_fet_matches_time_marching(name, kw):
 
 @pytest.mark.slow
 def test_fet_matches_time_marching_froude_hover_3rev(froude):
-    # the unbalanced Froude flap is predicted flutter-unstable (see the next test), so the
-    # marching reference has no periodic state to reach; with the flap mass balanced it has
-    rotor = froude.with_values(**{
-        "flap.cg_aft_of_hinge": 0.0,
-        "flap.inertia_about_hinge": froude.flap.inertia_about_hinge
-        - froude.flap.mass * froude.flap.cg_aft_of_hinge**2})
-    fet, march, _ = _fet_and_marching(rotor, rpm=900, harmonic=3, collective_deg=6)
+    # Reference: Radau time marching of the same equations from rest.  At this condition the
+    # half-wave-symmetric FET solution (odd harmonics only) is unstable (stick-slip excites the
+    # lightly damped 97-Hz coupled mode at 2/rev); the marching response carries a 2nd harmonic
+    # and FET must find that branch (fet._switch_branch), not the symmetric one.
+    fet, march, model = _fet_and_marching(froude, rpm=900, harmonic=3, collective_deg=6)
+    assert model.friction_magnitude > 0
+    assert fet.stable and fet.periodic_orbit_stable
     assert fet.flap_amplitude_deg == pytest.approx(march.flap_amplitude_deg, rel=5e-3)
     assert fet.root_vertical_shear_amplitude_N == pytest.approx(
         march.root_vertical_shear_amplitude_N, rel=5e-3)
 
 
-def test_unbalanced_froude_flap_flutter_is_reported(froude):
-    # eigenvalues of the linear coupled system: the unbalanced flap couples with the third flap
-    # mode near 6.6/rev; the mass-balanced flap is stable (classical flap-bending flutter)
-    model = assemble(froude, condition_from_args(froude, 900, harmonic=3, collective_deg=6))
+def test_froude_flutter_without_the_stability_constraint_is_reported(froude):
+    # eigenvalues of the linear coupled system: with the assumed 1.5 % blade damping (before the
+    # stability constraint of docs/calibration.md) the unbalanced flap couples with the third
+    # flap mode near 6.6/rev (classical flap-bending flutter); mass balancing removes it
+    soft = froude.with_values(**{"damping.blade_structural_damping": 0.015})
+    model = assemble(soft, condition_from_args(soft, 900, harmonic=3, collective_deg=6))
     growth, freq = stability(model.system)
     assert growth > 0 and 80 < freq < 120
     with pytest.warns(RuntimeWarning, match="unstable"):
-        p = predict(froude, rpm=900, harmonic=3, collective_deg=6)
+        p = predict(soft, rpm=900, harmonic=2, collective_deg=6)
     assert p.stable is False
-    balanced = quiet(rotor=froude, rpm=900, harmonic=3, collective_deg=6, mass_balanced=True)
+    balanced = quiet(rotor=soft, rpm=900, harmonic=2, collective_deg=6, mass_balanced=True)
     assert balanced.stable is True
+    # the calibrated configuration is stable over the test envelope
+    for rpm in (300, 600, 900):
+        model = assemble(froude, condition_from_args(froude, rpm, harmonic=3, collective_deg=6))
+        assert stability(model.system)[0] < 0
 
 
 def test_linear_coupled_fet_matches_exact_harmonic_solution(mach):

@@ -90,7 +90,7 @@ friction:
 
 damping:
   actuator_modal_damping: {value: 0.2, unit: "", source: paper, note: "first-mode damping ratio 0.2 by moving block on a ring-down, sec. III.B (C6)"}
-  blade_structural_damping: {value: 0.015, unit: "", source: assumed, note: "composite model blade with bearingless hub, 1-2 % structural damping"}
+  blade_structural_damping: {value: 0.045, unit: "", source: identified, note: "stability constraint: the rotor was hover-tested at 900 rpm and 6 deg collective with the flap driven 1-5/rev (Figs. 15, 16), so it did not flutter; with the assumed 1.5 % the unbalanced flap drives a bending-flap flutter (+7.9 1/s at 97 Hz). 4.0 % is the threshold over 0-950 rpm, 0-8 deg; 4.5 % keeps a margin. Within the 1-5 % of foam-core composite model blades with a bearingless flexbeam; docs/calibration.md"}
 
 analysis:
   n_blade_elements: {value: 10, source: assumed, note: "spatial elements along the blade (converged for 4 flap + 2 torsion modes)"}

@@ -156,6 +156,11 @@ class PeriodicSolution:
     frictionless_amplitude : ndarray
         First-harmonic amplitude of each rubbing coordinate without friction (the linear solution
         the friction iterations start from); empty without friction.
+    orbit_stable : bool
+        False if the periodic solution with friction is known to be unstable: its Newton
+        Jacobian has an odd number of negative real eigenvalues (a Floquet multiplier > 1) and no
+        stable branch was found (see :func:`_switch_branch`).  Always True without friction (the
+        stability of the linear system is a separate eigen-analysis).
     """
 
     mesh: TimeMesh
@@ -166,6 +171,7 @@ class PeriodicSolution:
     residual: float
     friction_eps: Array
     frictionless_amplitude: Array = dataclasses.field(default_factory=lambda: np.zeros(0))
+    orbit_stable: bool = True
 
     def evaluate(self, t: Array, derivative: int = 0) -> tuple[Array, Array]:
         """Interpolate ``q`` (or its first derivative) and ``x`` at arbitrary times ``t``."""
@@ -408,6 +414,60 @@ def _solve_friction_from(v_lin: Array, h: Array, magnitude: Array, eps_relative:
         eps = max(min(0.1 * eps, 0.3 * rate), eps_relative * rate)
 
 
+def _friction_jacobian(v_lin: Array, h: Array, magnitude: Array, phi: Array,
+                       eps: float) -> Array:
+    """Jacobian of ``g(phi) = phi - |h_f| tanh((v_lin - H phi)/eps)``."""
+    th = np.tanh((v_lin - h @ phi) / eps)
+    jac = h * (magnitude * (1.0 - th**2) / eps)[:, None]
+    jac[np.diag_indices_from(jac)] += 1.0
+    return jac
+
+
+def _switch_branch(v_lin: Array, h: Array, magnitude: Array, phi: Array, eps: float,
+                   eps_relative: float, tol: float = 1e-8,
+                   max_iter: int = 60) -> tuple[tuple | None, bool]:
+    """Leave an unstable periodic solution for a stable one (branch switching).
+
+    The continuation in ``eps`` starts where friction is a weak viscous damper and the periodic
+    solution is that of the (stable) linear system, with ``det g' > 0``.  A real Floquet multiplier
+    of the periodic orbit crossing +1 makes the periodic problem singular, so ``det g'`` changes
+    sign: ``sign det g' = (-1)^(number of real multipliers > 1)``.  This happens when the
+    stick-slip of a pure-sine, half-wave-symmetric response parametrically excites a lightly
+    damped mode near twice the drive frequency: the symmetric solution (odd harmonics only)
+    becomes unstable and the response observed (by time marching, on a rig) carries even
+    harmonics and a mean.  The symmetric solution is then perturbed along the eigenvector of the
+    negative eigenvalue, both ways and at three sizes, and Newton iterations started from there;
+    the first converged solution with ``det g' > 0`` is returned.
+
+    Returns
+    -------
+    out, stable
+        ``out`` is the ``_solve_friction_from`` result of the stable branch, or None if ``phi``
+        is already stable (``stable`` True) or no stable branch was found (``stable`` False).
+    """
+    jac = _friction_jacobian(v_lin, h, magnitude, phi, eps)
+    sign, _ = np.linalg.slogdet(jac)
+    if sign > 0:
+        return None, True
+    w, vecs = np.linalg.eig(jac)
+    candidates = [i for i in np.argsort(w.real)
+                  if w[i].real < 0 and abs(w[i].imag) <= 1e-9 * abs(w[i])]
+    for i in candidates:
+        e = vecs[:, i].real
+        e = e / np.max(np.abs(e))
+        for size in (0.5, 1.0, 2.0):
+            for direction in (1.0, -1.0):
+                start = phi + direction * size * magnitude * e
+                out = _solve_friction_from(v_lin, h, magnitude, eps_relative, tol, max_iter,
+                                           start, eps)
+                if not out[2]:
+                    continue
+                jac = _friction_jacobian(v_lin, h, magnitude, out[0], out[1])
+                if np.linalg.slogdet(jac)[0] > 0:
+                    return out, True
+    return None, False
+
+
 def solve_fet(system: PeriodicSystem, n_elements: int = 8, order: int = 5,
               n_gauss: int | None = None, eps_relative: float = 1e-3,
               warm_start: PeriodicSolution | None = None) -> PeriodicSolution:
@@ -467,6 +527,16 @@ def solve_fet(system: PeriodicSystem, n_elements: int = 8, order: int = 5,
         start = (magnitude * np.tanh(rates / eps0), eps0)
     phi, eps, converged, iterations, res = _solve_friction(v_lin, h, magnitude, eps_relative,
                                                            start=start)
+    stable = True
+    if converged:
+        switched, stable = _switch_branch(v_lin, h, magnitude, phi, eps, eps_relative)
+        if switched is not None:
+            phi, eps, converged, more, res = switched
+            iterations += more
+        elif not stable:
+            warnings.warn("the periodic solution with friction is unstable (a Floquet multiplier "
+                          "> 1) and no stable periodic solution was found from it; a time-marching "
+                          "response would differ", RuntimeWarning, stacklevel=2)
     y = y_lin - response @ phi
     if not converged:
         warnings.warn(f"FET friction iterations did not converge (residual {res:.2e})",
@@ -475,7 +545,7 @@ def solve_fet(system: PeriodicSystem, n_elements: int = 8, order: int = 5,
     sol = _solution(mesh, y, n, m, converged, iterations, float(res), eps_terms)
     sel = np.array([np.asarray(fr.selector, dtype=float) for fr in system.friction])
     free = np.abs(sel @ _solution(mesh, y_lin, n, m, True, 0, 0.0).harmonic("q", 1))
-    return dataclasses.replace(sol, frictionless_amplitude=free)
+    return dataclasses.replace(sol, frictionless_amplitude=free, orbit_stable=stable)
 
 
 def _gauss_times(mesh: TimeMesh) -> Array:

@@ -56,7 +56,7 @@ class MarchingSolution:
 def solve_marching(system: PeriodicSystem, friction_eps: Array | None = None,
                    rtol: float = 1e-9, atol: float = 1e-12, periodic_tol: float = 1e-7,
                    max_periods: int = 400, samples: int = 512,
-                   method: str = "Radau") -> MarchingSolution:
+                   method: str = "Radau", initial_state: Array | None = None) -> MarchingSolution:
     """Integrate ``system`` from rest to its periodic steady state.
 
     Parameters
@@ -75,6 +75,9 @@ def solve_marching(system: PeriodicSystem, friction_eps: Array | None = None,
         Uniform samples of the last period.
     method : str
         ``solve_ivp`` method (implicit ``Radau`` handles the stiff bender modes).
+    initial_state : ndarray, shape (2n + m,), optional
+        State ``[q, q', x]`` at t = 0 to start from (default: rest).  Starting from another
+        solver's periodic solution tests whether that solution is an attracting steady state.
     """
     n, m = system.n, system.m
     if system.friction and friction_eps is None:
@@ -114,7 +117,9 @@ def solve_marching(system: PeriodicSystem, friction_eps: Array | None = None,
         return out
 
     period = system.period
-    z = np.zeros(size)
+    z = np.zeros(size) if initial_state is None else np.array(initial_state, dtype=float)
+    if z.shape != (size,):
+        raise ValueError(f"initial_state must have shape ({size},), got {z.shape}")
     converged = False
     diverging = False
     periods = 0
