@@ -23,6 +23,7 @@ dotted key, e.g. ``froude.yaml: bender.linkage_arm: must be > 0 (got 0 mil)``.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import os
 from collections.abc import Mapping
@@ -524,6 +525,16 @@ def load_rotor(name_or_path: str | os.PathLike[str] | Rotor) -> Rotor:
         raise ConfigError(f"{path}: no such rotor file") from exc
     except OSError as exc:
         raise ConfigError(f"{path}: cannot read ({exc.strerror})") from exc
+    return _rotor_from_text(text, file, str(path))
+
+
+@functools.lru_cache(maxsize=32)
+def _rotor_from_text(text: str, file: str, source_file: str) -> Rotor:
+    """Parse and validate a rotor file's text.
+
+    Memoised on the text: a Rotor is immutable, so loading an unchanged file again returns the
+    same object and costs no YAML or unit parsing; an edited file is parsed anew.
+    """
     try:
         data = yaml.safe_load(text)
     except yaml.YAMLError as exc:
@@ -531,7 +542,7 @@ def load_rotor(name_or_path: str | os.PathLike[str] | Rotor) -> Rotor:
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
         problem = getattr(exc, "problem", None) or "invalid YAML"
         raise ConfigError(f"{file}: not valid YAML{where}: {problem}") from exc
-    return rotor_from_mapping(data, file=file, source_file=str(path))
+    return rotor_from_mapping(data, file=file, source_file=source_file)
 
 
 def rotor_from_mapping(data: Any, file: str = "<rotor>", source_file: str = "") -> Rotor:

@@ -158,6 +158,10 @@ class CoupledModel:
         ``Phi_a^T int m N dx``: the bender's inertial force per unit modal acceleration [kg].
     piezo_load : ndarray, shape (2, n)
         Generalised load per volt of the drive signals S1 and S2 [N/V ...].
+    workspace : dict
+        What the solvers derive from the matrices alone (factorised FET operators per period
+        and mesh, friction influence matrices, the eigen-analysis); shared by the copies
+        :func:`with_drive` makes, since the drive changes only the forcing.
     """
 
     rotor: Rotor
@@ -177,6 +181,7 @@ class CoupledModel:
     blade_kinds: tuple[str, ...]
     actuator_translation: Array
     piezo_load: Array
+    workspace: dict = dataclasses.field(default_factory=dict, compare=False, repr=False)
 
 
 def _bender_rigid_coupling(rotor: Rotor, nodes: Array, prof, npts: int = 6) -> tuple[Array,

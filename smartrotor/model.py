@@ -14,18 +14,20 @@ from __future__ import annotations
 
 import math
 import warnings
+import weakref
+from collections import OrderedDict
 from collections.abc import Iterable, Mapping
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
 import numpy as np
 
+from smartrotor._blas import single_threaded
 from smartrotor.aero.hover import hover_aero, steady_hover
 from smartrotor.config import Rotor, load_rotor
 from smartrotor.coupled import (
     Condition,
     CoupledModel,
-    assemble,
     assemble_cached,
     effective_rotor,
     stability,
@@ -121,7 +123,8 @@ def solve_model(model: CoupledModel, solver: str = "fet"):
     """
     if solver == "fet":
         an = model.rotor.analysis
-        return solve_periodic(model.system, an.n_time_elements, an.time_element_order)
+        return solve_periodic(model.system, an.n_time_elements, an.time_element_order,
+                              workspace=model.workspace)
     if solver == "time-marching":
         fet = solve_periodic(model.system) if model.system.friction else None
         eps = fet.friction_eps if fet is not None else None
@@ -131,6 +134,39 @@ def solve_model(model: CoupledModel, solver: str = "fet"):
     raise InputError(f"solver must be one of {', '.join(SOLVERS)} (got {solver!r})")
 
 
+_DEFAULT_CACHE: OrderedDict[int, tuple[weakref.ref, dict]] = OrderedDict()
+_DEFAULT_ROTORS = 4
+_DEFAULT_MODELS = 64
+
+
+def _default_cache(rotor: Rotor) -> dict:
+    """Matrices kept between :func:`predict` calls on the same Rotor object.
+
+    A Rotor is immutable, so what is assembled from it (blade and actuator models, modal
+    reduction, aerodynamic matrices, trim, factorised FET operators) stays valid while the object
+    lives.  Kept for the last few Rotor objects (checked by weak reference, so a new object with
+    a recycled id is not mistaken for an old one) and cleared when it holds too many models.
+    """
+    entry = _DEFAULT_CACHE.get(id(rotor))
+    if entry is None or entry[0]() is not rotor:
+        entry = (weakref.ref(rotor), {})
+        _DEFAULT_CACHE[id(rotor)] = entry
+        while len(_DEFAULT_CACHE) > _DEFAULT_ROTORS:
+            _DEFAULT_CACHE.popitem(last=False)
+    else:
+        _DEFAULT_CACHE.move_to_end(id(rotor))
+    cache = entry[1]
+    if sum(len(v) for v in cache.values() if isinstance(v, dict)) > _DEFAULT_MODELS:
+        cache.clear()
+    return cache
+
+
+def clear_cache() -> None:
+    """Forget the matrices :func:`predict` keeps between calls (see ``cache``)."""
+    _DEFAULT_CACHE.clear()
+
+
+@single_threaded
 def predict(rotor: Rotor | str, rpm: float, excitation_hz: float | None = None,
             harmonic: float | None = None, voltage_rms: float | None = None,
             ac_bias: float = 1.0, collective_deg: float = 0.0,
@@ -175,7 +211,9 @@ def predict(rotor: Rotor | str, rpm: float, excitation_hz: float | None = None,
         Vacuum-chamber pressure [mbar] (default 3).
     cache : dict, optional
         Reuse assembled matrices between calls with the same rotor object, speed, collective,
-        environment and switches (see :func:`predict_sweep`).
+        environment and switches (see :func:`predict_sweep`).  By default a module-level cache
+        is used for the last few Rotor objects (:func:`clear_cache` empties it); pass ``{}``
+        for a cold prediction.
 
     Returns
     -------
@@ -192,11 +230,10 @@ def predict(rotor: Rotor | str, rpm: float, excitation_hz: float | None = None,
     if solver not in SOLVERS:
         raise InputError(f"solver must be one of {', '.join(SOLVERS)} (got {solver!r})")
     if cache is None:
-        model = assemble(rot, cond)
-    else:
-        # overrides make a new Rotor object: key the cache on what changed the configuration
-        sub = cache.setdefault((id(base), mu, zeta, linkage_mil, mass_balanced), {})
-        model = assemble_cached(rot, cond, sub)
+        cache = _default_cache(base)
+    # overrides make a new Rotor object: key the cache on what changed the configuration
+    sub = cache.setdefault((id(base), mu, zeta, linkage_mil, mass_balanced), {})
+    model = assemble_cached(rot, cond, sub)
     sol = solve_model(model, solver)
     return _prediction(model, sol, solver, cache)
 
@@ -239,7 +276,9 @@ def _prediction(model: CoupledModel, sol, solver: str, cache: dict | None = None
     if not converged:
         warnings.warn("prediction did not converge; see Prediction.converged", RuntimeWarning,
                       stacklevel=3)
-    growth, mode_hz = stability(model.system)
+    if "stability" not in model.workspace:
+        model.workspace["stability"] = stability(model.system)
+    growth, mode_hz = model.workspace["stability"]
     if growth > 0:
         warnings.warn(f"the coupled system is unstable (flutter): a mode at {mode_hz:.4g} Hz grows "
                       f"at {growth:.3g} 1/s; the periodic response would not be observed",
@@ -293,6 +332,7 @@ def _parameters(rot: Rotor, cond: Condition) -> dict[str, Any]:
     }
 
 
+@single_threaded
 def predict_sweep(rotor: Rotor | str, points: Iterable[Mapping[str, Any]],
                   **common: Any) -> list[Prediction]:
     """Predict many test points, reusing the assembled matrices between them.

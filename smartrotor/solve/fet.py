@@ -26,11 +26,11 @@ from __future__ import annotations
 
 import dataclasses
 import warnings
+from collections import OrderedDict
 from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
-import scipy.linalg
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
@@ -161,6 +161,10 @@ class PeriodicSolution:
         Jacobian has an odd number of negative real eigenvalues (a Floquet multiplier > 1) and no
         stable branch was found (see :func:`_switch_branch`).  Always True without friction (the
         stability of the linear system is a separate eigen-analysis).
+    friction_times : ndarray, shape (k,)
+        Times of the friction unknowns (``order`` Gauss points per element) [s].
+    friction_moment : ndarray, shape (n_friction, k)
+        Coulomb moment of each friction term at those times (the Newton unknowns ``phi``).
     """
 
     mesh: TimeMesh
@@ -172,6 +176,8 @@ class PeriodicSolution:
     friction_eps: Array
     frictionless_amplitude: Array = dataclasses.field(default_factory=lambda: np.zeros(0))
     orbit_stable: bool = True
+    friction_times: Array = dataclasses.field(default_factory=lambda: np.zeros(0))
+    friction_moment: Array = dataclasses.field(default_factory=lambda: np.zeros((0, 0)))
 
     def evaluate(self, t: Array, derivative: int = 0) -> tuple[Array, Array]:
         """Interpolate ``q`` (or its first derivative) and ``x`` at arbitrary times ``t``."""
@@ -272,22 +278,20 @@ class CirculantSolver:
         self.block = p * self.nt
         cells = _cell_blocks(mesh.period, ne, p, mesh.n_gauss)   # St, Dt, Mt: (t0, next, prev)
         blocks = _system_blocks(system)                          # for St, Dt, Mt respectively
-        self.lu = []
-        for k in range(ne // 2 + 1):
-            z = np.exp(2j * np.pi * k / ne)
-            jk = np.zeros((self.block, self.block), dtype=complex)
-            for (t0, t_next, t_prev), sysm in zip(cells, blocks, strict=True):
-                jk += np.kron(t0 + t_next * z + t_prev / z, sysm)
-            self.lu.append(scipy.linalg.lu_factor(jk))
+        z = np.exp(2j * np.pi * np.arange(ne // 2 + 1) / ne)[:, None, None]
+        jk = np.zeros((len(z), p, self.nt, p, self.nt), dtype=complex)
+        for (t0, t_next, t_prev), sysm in zip(cells, blocks, strict=True):
+            jk += np.einsum("kab,ij->kaibj", t0 + t_next * z + t_prev / z, sysm)
+        # batched inverses of the small per-frequency systems (one LAPACK call per frequency
+        # through numpy's gufunc, no Python loop); solving is then a batched product
+        self.inverse = np.linalg.inv(jk.reshape(len(z), self.block, self.block))
 
     def solve(self, b: Array) -> Array:
         """Solve for one right-hand side (size,) or several (size, r)."""
         vector = b.ndim == 1
         rhs = b.reshape(self.ne, self.block, -1)
         bh = np.fft.rfft(rhs, axis=0)
-        out = np.empty_like(bh)
-        for k, lu in enumerate(self.lu):
-            out[k] = scipy.linalg.lu_solve(lu, bh[k])
+        out = self.inverse @ bh
         y = np.fft.irfft(out, n=self.ne, axis=0).reshape(b.shape[0], -1)
         return y[:, 0] if vector else y
 
@@ -345,8 +349,8 @@ def _friction_operators(system: PeriodicSystem, mesh: TimeMesh) -> tuple[sp.csc_
 
 def _solve_friction(v_lin: Array, h: Array, magnitude: Array, eps_relative: float,
                     tol: float = 1e-8, max_iter: int = 60,
-                    start: tuple[Array, float] | None = None) -> tuple[Array, float, bool, int,
-                                                                       float]:
+                    start: tuple[Array, float, float] | None = None) -> tuple[Array, float, bool,
+                                                                              int, float]:
     """Coulomb friction at the Gauss points: ``phi = |h_f| sgn(v)``, ``v = v_lin - H phi``.
 
     The friction moments ``phi`` and the rubbing rates ``v`` at the Gauss points are linked by the
@@ -357,8 +361,10 @@ def _solve_friction(v_lin: Array, h: Array, magnitude: Array, eps_relative: floa
     sticks), with continuation: ``eps`` starts at 0.3 of the frictionless peak rate and shrinks
     tenfold per stage down to ``eps_relative`` times the peak sliding rate of the solution.
 
-    ``start = (phi0, eps0)`` warm-starts the iterations at ``eps0`` (e.g. from a coarser mesh); if
-    that fails, the full continuation from ``phi = 0`` is run.
+    ``start = (phi0, eps0, eps_final)`` warm-starts the iterations at ``eps0`` (e.g. from a
+    coarser mesh) and ends them at ``eps_final`` instead (the coarse mesh's width, so that every
+    mesh of a refinement solves the same regularised equations); if that fails, the full
+    continuation from ``phi = 0`` is run, also down to ``eps_final``.
 
     Returns
     -------
@@ -370,7 +376,7 @@ def _solve_friction(v_lin: Array, h: Array, magnitude: Array, eps_relative: floa
         if out[2]:
             return out
         cold = _solve_friction_from(v_lin, h, magnitude, eps_relative, tol, max_iter,
-                                    np.zeros_like(v_lin), None)
+                                    np.zeros_like(v_lin), None, start[2])
         return cold[:3] + (cold[3] + out[3],) + cold[4:]
     return _solve_friction_from(v_lin, h, magnitude, eps_relative, tol, max_iter,
                                 np.zeros_like(v_lin), None)
@@ -378,40 +384,62 @@ def _solve_friction(v_lin: Array, h: Array, magnitude: Array, eps_relative: floa
 
 def _solve_friction_from(v_lin: Array, h: Array, magnitude: Array, eps_relative: float,
                          tol: float, max_iter: int, phi: Array,
-                         eps: float | None) -> tuple[Array, float, bool, int, float]:
-    """Newton iterations with continuation from ``phi`` at width ``eps`` (None: cold start)."""
+                         eps: float | None,
+                         eps_final: float | None = None) -> tuple[Array, float, bool, int, float]:
+    """Newton iterations with continuation from ``phi`` at width ``eps`` (None: cold start).
+
+    The continuation ends at ``eps_final`` if given, else at ``eps_relative`` times the peak
+    sliding rate of the solution.
+    """
     peak = max(float(np.max(np.abs(v_lin))), 1e-300)
     floor = 1e-12 * peak
     iterations = 0
     eps = 0.3 * peak if eps is None else eps
     while True:
-        converged = False
-        res = np.inf
-        for _ in range(max_iter):
-            th = np.tanh((v_lin - h @ phi) / eps)
-            g = phi - magnitude * th
-            res = float(np.max(np.abs(g) / magnitude))
-            if res < tol:
-                converged = True
-                break
-            jac = h * (magnitude * (1.0 - th**2) / eps)[:, None]
-            jac[np.diag_indices_from(jac)] += 1.0
-            step = np.linalg.solve(jac, -g)
-            t = 1.0
-            while True:
-                trial = phi + t * step
-                gt = trial - magnitude * np.tanh((v_lin - h @ trial) / eps)
-                if np.max(np.abs(gt) / magnitude) < res * (1 - 1e-4 * t) or t < 1e-8:
-                    break
-                t *= 0.5
-            phi = trial
-            iterations += 1
+        phi, converged, its, res = _newton_friction(v_lin, h, magnitude, phi, eps, tol, max_iter)
+        iterations += its
         if not converged:
             return phi, eps, False, iterations, res
+        if eps_final is not None:
+            if eps <= eps_final * (1 + 1e-9):
+                return phi, eps, True, iterations, res
+            eps = max(0.1 * eps, eps_final)
+            continue
         rate = max(float(np.max(np.abs(v_lin - h @ phi))), floor)
         if eps <= eps_relative * rate * (1 + 1e-6) or rate <= 10 * floor:
             return phi, eps, True, iterations, res
         eps = max(min(0.1 * eps, 0.3 * rate), eps_relative * rate)
+
+
+def _newton_friction(v_lin: Array, h: Array, magnitude: Array, phi: Array, eps: float,
+                     tol: float, max_iter: int) -> tuple[Array, bool, int, float]:
+    """Damped Newton iterations for ``g(phi) = phi - |h_f| tanh((v_lin - H phi)/eps) = 0``.
+
+    Written in ``phi``, which stays bounded where the flap sticks; converged when
+    ``max |g| / |h_f| < tol``.  The step length is halved until that norm decreases.
+    """
+    res = np.inf
+    diag = np.diag_indices(len(phi))
+    for it in range(max_iter):
+        th = np.tanh((v_lin - h @ phi) / eps)
+        g = phi - magnitude * th
+        res = float(np.max(np.abs(g) / magnitude))
+        if res < tol:
+            return phi, True, it, res
+        jac = h * (magnitude * (1.0 - th**2) / eps)[:, None]
+        jac[diag] += 1.0
+        step = np.linalg.solve(jac, -g)
+        t = 1.0
+        while True:
+            trial = phi + t * step
+            gt = trial - magnitude * np.tanh((v_lin - h @ trial) / eps)
+            if np.max(np.abs(gt) / magnitude) < res * (1 - 1e-4 * t) or t < 1e-8:
+                break
+            t *= 0.5
+        phi = trial
+    th = np.tanh((v_lin - h @ phi) / eps)
+    res = float(np.max(np.abs(phi - magnitude * th) / magnitude))
+    return phi, res < tol, max_iter, res
 
 
 def _friction_jacobian(v_lin: Array, h: Array, magnitude: Array, phi: Array,
@@ -459,7 +487,7 @@ def _switch_branch(v_lin: Array, h: Array, magnitude: Array, phi: Array, eps: fl
             for direction in (1.0, -1.0):
                 start = phi + direction * size * magnitude * e
                 out = _solve_friction_from(v_lin, h, magnitude, eps_relative, tol, max_iter,
-                                           start, eps)
+                                           start, eps, eps)
                 if not out[2]:
                     continue
                 jac = _friction_jacobian(v_lin, h, magnitude, out[0], out[1])
@@ -470,7 +498,8 @@ def _switch_branch(v_lin: Array, h: Array, magnitude: Array, phi: Array, eps: fl
 
 def solve_fet(system: PeriodicSystem, n_elements: int = 8, order: int = 5,
               n_gauss: int | None = None, eps_relative: float = 1e-3,
-              warm_start: PeriodicSolution | None = None) -> PeriodicSolution:
+              warm_start: PeriodicSolution | None = None,
+              workspace: dict | None = None) -> PeriodicSolution:
     """Periodic response of ``system`` by finite elements in time.
 
     Parameters
@@ -491,6 +520,11 @@ def solve_fet(system: PeriodicSystem, n_elements: int = 8, order: int = 5,
     warm_start : PeriodicSolution, optional
         A solution of the same system (e.g. on a coarser mesh) whose friction moments start the
         Newton iterations (used by :func:`solve_periodic`).
+    workspace : dict, optional
+        Keeps the factorised operator and the friction influence matrix of each (period, mesh)
+        between calls (the few most recent).  Only for systems with the same M, C, K, G, A, B
+        and friction selectors (e.g. :attr:`smartrotor.coupled.CoupledModel.workspace`, which
+        differ in the forcing only).
 
     Returns
     -------
@@ -505,26 +539,35 @@ def solve_fet(system: PeriodicSystem, n_elements: int = 8, order: int = 5,
     if any(fr.magnitude <= 0 for fr in system.friction):
         system = dataclasses.replace(system, friction=tuple(fr for fr in system.friction
                                                             if fr.magnitude > 0))
-    lu = CirculantSolver(system, mesh) if n_elements > 2 else spla.splu(
-        _linear_operator(system, mesh))
+    ops = _operators(system, mesh, workspace)
+    lu = ops["lu"]
     y_lin = lu.solve(b)
     if not system.friction:
         return _solution(mesh, y_lin, n, m, True, 0, 0.0)
 
     # friction at `order` Gauss points per element: the rate has `order` coefficients there
-    fmesh = TimeMesh(mesh.period, mesh.n_elements, mesh.order, mesh.order)
-    p_op, d_op = _friction_operators(system, fmesh)
-    response = lu.solve(p_op.toarray())                     # J^-1 P
+    if "friction" not in ops:
+        fmesh = TimeMesh(mesh.period, mesh.n_elements, mesh.order, mesh.order)
+        p_op, d_op = _friction_operators(system, fmesh)
+        h = _rate_influence(lu, p_op, d_op, len(system.friction), fmesh)  # rates per unit moment
+        ops["friction"] = (fmesh, p_op, d_op, h)
+    fmesh, p_op, d_op, h = ops["friction"]
     v_lin = d_op @ y_lin
-    h = np.asarray(d_op @ response)                         # rates per unit friction moment
     ng = fmesh.n_elements * fmesh.n_gauss
     magnitude = np.repeat([fr.magnitude for fr in system.friction], ng)
     start = None
     if warm_start is not None and len(warm_start.friction_eps) == len(system.friction):
         tg = _gauss_times(fmesh)
-        rates = np.concatenate(_rates(system, warm_start, tg))
         eps0 = float(np.max(warm_start.friction_eps))
-        start = (magnitude * np.tanh(rates / eps0), eps0)
+        if warm_start.friction_moment.size:
+            # the friction moments themselves, interpolated in time: where the flap sticks
+            # they are the holding moments, which sgn of a coarse-mesh rate cannot give back
+            t_old, phi_old = warm_start.friction_times, warm_start.friction_moment
+            phi0 = np.concatenate([np.interp(tg, t_old, row, period=mesh.period)
+                                   for row in phi_old])
+        else:
+            phi0 = magnitude * np.tanh(np.concatenate(_rates(system, warm_start, tg)) / eps0)
+        start = (phi0, 3 * eps0, eps0)
     phi, eps, converged, iterations, res = _solve_friction(v_lin, h, magnitude, eps_relative,
                                                            start=start)
     stable = True
@@ -537,7 +580,7 @@ def solve_fet(system: PeriodicSystem, n_elements: int = 8, order: int = 5,
             warnings.warn("the periodic solution with friction is unstable (a Floquet multiplier "
                           "> 1) and no stable periodic solution was found from it; a time-marching "
                           "response would differ", RuntimeWarning, stacklevel=2)
-    y = y_lin - response @ phi
+    y = y_lin - lu.solve(p_op @ phi)
     if not converged:
         warnings.warn(f"FET friction iterations did not converge (residual {res:.2e})",
                       RuntimeWarning, stacklevel=2)
@@ -545,7 +588,56 @@ def solve_fet(system: PeriodicSystem, n_elements: int = 8, order: int = 5,
     sol = _solution(mesh, y, n, m, converged, iterations, float(res), eps_terms)
     sel = np.array([np.asarray(fr.selector, dtype=float) for fr in system.friction])
     free = np.abs(sel @ _solution(mesh, y_lin, n, m, True, 0, 0.0).harmonic("q", 1))
-    return dataclasses.replace(sol, frictionless_amplitude=free, orbit_stable=stable)
+    return dataclasses.replace(sol, frictionless_amplitude=free, orbit_stable=stable,
+                               friction_times=_gauss_times(fmesh),
+                               friction_moment=phi.reshape(len(system.friction), -1))
+
+
+_WORKSPACE_ENTRIES = 6
+
+
+def _operators(system: PeriodicSystem, mesh: TimeMesh, workspace: dict | None) -> dict:
+    """Factorised FET operator of ``system`` on ``mesh``, from ``workspace`` if it has it.
+
+    The workspace keeps the ``_WORKSPACE_ENTRIES`` most recently used (period, mesh) entries
+    (a 32-element operator of the coupled model is a few MB).
+    """
+    key = (mesh.period, mesh.n_elements, mesh.order, mesh.n_gauss, len(system.friction))
+    store = None if workspace is None else workspace.setdefault("fet", OrderedDict())
+    if store is not None and key in store:
+        store.move_to_end(key)
+        return store[key]
+    lu = CirculantSolver(system, mesh) if mesh.n_elements > 2 else spla.splu(
+        _linear_operator(system, mesh))
+    ops = {"lu": lu}
+    if store is not None:
+        store[key] = ops
+        while len(store) > _WORKSPACE_ENTRIES:
+            store.popitem(last=False)
+    return ops
+
+
+def _rate_influence(lu, p_op: sp.csc_matrix, d_op: sp.csr_matrix, n_terms: int,
+                    mesh: TimeMesh) -> Array:
+    """Rubbing rates at the Gauss points per unit friction moment, ``H = D J^-1 P``.
+
+    With the block-circulant solver the system is time-invariant on a uniform mesh, so a unit
+    moment at a Gauss point of element ``e`` gives the response to the same moment in element 0
+    shifted by ``e`` elements: only the ``n_terms * n_gauss`` columns of element 0 are solved and
+    the rest of H is gathered from them (``ne`` times fewer solves than the direct product).
+    """
+    if not isinstance(lu, CirculantSolver):
+        return np.asarray(d_op @ lu.solve(p_op.toarray()))
+    ne, ng = mesh.n_elements, mesh.n_gauss
+    k = np.arange(n_terms)[:, None]
+    g = np.arange(ng)[None, :]
+    first = (k * ne * ng + g).ravel()                          # columns of element 0
+    h0 = np.asarray(d_op @ lu.solve(p_op[:, first].toarray()))  # (kg, n_terms * ng)
+    kk, ee, gg = (a.ravel() for a in np.meshgrid(np.arange(n_terms), np.arange(ne),
+                                                 np.arange(ng), indexing="ij"))
+    rows = kk[:, None] * ne * ng + np.mod(ee[:, None] - ee[None, :], ne) * ng + gg[:, None]
+    cols = kk[None, :] * ng + gg[None, :]
+    return h0[rows, cols]
 
 
 def _gauss_times(mesh: TimeMesh) -> Array:
