@@ -24,13 +24,42 @@ def test_predict_linear(benchmark, mach):
 
 
 def test_predict_default_with_friction(benchmark, mach):
-    """Mach hover 4/rev with the thrust bearing (Coulomb friction, mesh refinement)."""
+    """Mach hover 4/rev with the thrust bearing (Coulomb friction, mesh refinement).
+
+    Repeated calls on the same Rotor reuse its assembled matrices and factorised FET operators
+    (the module cache of ``predict``); the Newton solution of the friction is redone each time.
+    """
     benchmark(predict, mach, rpm=2000, harmonic=4, collective_deg=6, ac_bias=3)
+
+
+def test_predict_default_with_friction_cold(benchmark, mach):
+    """As above with an empty cache: assembly, trim, modes and factorisations included."""
+    benchmark(lambda: predict(mach, rpm=2000, harmonic=4, collective_deg=6, ac_bias=3,
+                              cache={}))
+
+
+def test_predict_sticking_flap(benchmark, mach):
+    """Mach vacuum 2000 rpm, 10 Hz, no bearing: the flap sticks for much of the cycle (C9)."""
+    benchmark(predict, mach, rpm=2000, excitation_hz=10, environment="vacuum", bearing=False,
+              ac_bias=3)
+
+
+def test_predict_froude_hover_with_friction(benchmark):
+    """Froude hover 900 rpm, 2/rev: unbalanced flap, hinge-pin friction (64 time elements)."""
+    froude = load_rotor("froude")
+    benchmark(predict, froude, rpm=900, harmonic=2)
 
 
 def test_sweep_100_points(benchmark, mach):
     """100-point frequency sweep at 2000 rpm in vacuum (no friction)."""
     points = [dict(rpm=2000, excitation_hz=f, environment="vacuum", mu=0) for f in range(5, 105)]
+    benchmark.pedantic(predict_sweep, args=(mach, points), rounds=3, iterations=1)
+
+
+def test_sweep_100_points_with_friction(benchmark, mach):
+    """100 points with the thrust-bearing friction: 1-5/rev at 20 voltages, hover, 6 deg."""
+    points = [dict(rpm=2000, harmonic=n, voltage_rms=v, collective_deg=6, ac_bias=3)
+              for n in range(1, 6) for v in range(10, 100, 5)][:100]
     benchmark.pedantic(predict_sweep, args=(mach, points), rounds=3, iterations=1)
 
 

@@ -181,3 +181,17 @@ def test_cli_config_error_is_one_line(tmp_path, capsys):
     assert main(["config", "show", "--rotor", str(path)]) == 2
     err = capsys.readouterr().err.strip()
     assert err.count("\n") == 0 and "bender.linkage_arm" in err
+
+
+def test_loading_an_unchanged_file_returns_the_same_rotor_and_an_edited_one_is_reparsed(
+        tmp_path):
+    # load_rotor is memoised on the file's text (a Rotor is immutable)
+    src = Path(load_rotor("mach").source_file).read_text(encoding="utf-8")
+    path = tmp_path / "mine.yaml"
+    path.write_text(src, encoding="utf-8")
+    a, b = load_rotor(path), load_rotor(path)
+    assert a is b
+    path.write_text(src.replace("rated_voltage_rms: {value: 95", "rated_voltage_rms: {value: 90"),
+                    encoding="utf-8")
+    c = load_rotor(path)
+    assert c is not a and c.drive.rated_voltage_rms == pytest.approx(90.0)

@@ -219,3 +219,19 @@ def test_exactly_one_of_frequency_and_harmonic(mach):
         predict(mach, rpm=2000, excitation_hz=10, harmonic=2)
     with pytest.raises(InputError, match="needs rpm > 0"):
         predict(mach, rpm=0, harmonic=2)
+
+
+def test_cached_prediction_equals_cold_prediction(mach):
+    # the module cache of predict (matrices, factorised FET operators, eigen-analysis) must not
+    # change a result: a warm call, a cold call (empty cache) and a changed rotor
+    kw = dict(rpm=2000, harmonic=4, collective_deg=6, ac_bias=3)
+    warm1 = quiet(rotor=mach, **kw)
+    warm2 = quiet(rotor=mach, **kw)
+    cold = quiet(rotor=mach, cache={}, **kw)
+    for p in (warm2, cold):
+        assert p.flap_amplitude_deg == pytest.approx(warm1.flap_amplitude_deg, rel=1e-9)
+        assert p.root_vertical_shear_amplitude_N == pytest.approx(
+            warm1.root_vertical_shear_amplitude_N, rel=1e-9)
+    stiffer = mach.with_values(**{"bender.shim_thickness": 2 * mach.bender.shim_thickness})
+    assert quiet(rotor=stiffer, **kw).flap_amplitude_deg != pytest.approx(
+        warm1.flap_amplitude_deg, rel=1e-3)

@@ -282,16 +282,26 @@ class CirculantSolver:
         jk = np.zeros((len(z), p, self.nt, p, self.nt), dtype=complex)
         for (t0, t_next, t_prev), sysm in zip(cells, blocks, strict=True):
             jk += np.einsum("kab,ij->kaibj", t0 + t_next * z + t_prev / z, sysm)
-        # batched inverses of the small per-frequency systems (one LAPACK call per frequency
-        # through numpy's gufunc, no Python loop); solving is then a batched product
-        self.inverse = np.linalg.inv(jk.reshape(len(z), self.block, self.block))
+        self.matrices = jk.reshape(len(z), self.block, self.block)
+        self.inverse: Array | None = None
+        self.solves = 0
 
     def solve(self, b: Array) -> Array:
-        """Solve for one right-hand side (size,) or several (size, r)."""
+        """Solve for one right-hand side (size,) or several (size, r).
+
+        The per-frequency systems are solved by one batched LAPACK call (numpy's gufunc, no
+        Python loop).  From the second call on, their inverses are formed once and applied as a
+        batched product: cheaper when the same operator is solved again (friction iterations,
+        repeated predictions), three times dearer than a single solve otherwise.
+        """
         vector = b.ndim == 1
         rhs = b.reshape(self.ne, self.block, -1)
         bh = np.fft.rfft(rhs, axis=0)
-        out = self.inverse @ bh
+        self.solves += 1
+        if self.inverse is None and self.solves > 1:
+            self.inverse = np.linalg.inv(self.matrices)
+        out = (self.inverse @ bh if self.inverse is not None
+               else np.linalg.solve(self.matrices, bh))
         y = np.fft.irfft(out, n=self.ne, axis=0).reshape(b.shape[0], -1)
         return y[:, 0] if vector else y
 
@@ -411,12 +421,16 @@ def _solve_friction_from(v_lin: Array, h: Array, magnitude: Array, eps_relative:
         eps = max(min(0.1 * eps, 0.3 * rate), eps_relative * rate)
 
 
+_FLOOR_TOL = 1e-6   # residual accepted when the line search finds no descent (round-off)
+
+
 def _newton_friction(v_lin: Array, h: Array, magnitude: Array, phi: Array, eps: float,
                      tol: float, max_iter: int) -> tuple[Array, bool, int, float]:
     """Damped Newton iterations for ``g(phi) = phi - |h_f| tanh((v_lin - H phi)/eps) = 0``.
 
     Written in ``phi``, which stays bounded where the flap sticks; converged when
-    ``max |g| / |h_f| < tol``.  The step length is halved until that norm decreases.
+    ``max |g| / |h_f| < tol``.  The step length is halved until that norm decreases; if it
+    cannot decrease at all (round-off), a residual below ``_FLOOR_TOL`` is accepted.
     """
     res = np.inf
     diag = np.diag_indices(len(phi))
@@ -433,13 +447,48 @@ def _newton_friction(v_lin: Array, h: Array, magnitude: Array, phi: Array, eps: 
         while True:
             trial = phi + t * step
             gt = trial - magnitude * np.tanh((v_lin - h @ trial) / eps)
-            if np.max(np.abs(gt) / magnitude) < res * (1 - 1e-4 * t) or t < 1e-8:
+            if np.max(np.abs(gt) / magnitude) < res * (1 - 1e-4 * t):
                 break
+            if t < 1e-8:
+                # no descent left: round-off floor of the residual (the steep tanh where the
+                # flap sticks amplifies rounding in v by |h_f|/eps); accepted below _FLOOR_TOL
+                return phi, res < _FLOOR_TOL, it + 1, res
             t *= 0.5
         phi = trial
     th = np.tanh((v_lin - h @ phi) / eps)
     res = float(np.max(np.abs(phi - magnitude * th) / magnitude))
     return phi, res < tol, max_iter, res
+
+
+def _locked_moments(v_lin: Array, h: Array, magnitude: Array, n_terms: int) -> Array | None:
+    """Friction moments that hold every rubbing coordinate still, if friction can.
+
+    With the rubbing rates zero at every Gauss point, ``H phi = v_lin``.  A moment constant in
+    time gives no rate (it only shifts the static position), so H is singular and the mean
+    holding moment of each term is indeterminate, as the position at which a stuck joint stays
+    is: the solution with zero mean (the frictionless mean position) is taken, or else the one
+    that centres the moments within the Coulomb limits.  If the moments are within the limit
+    everywhere the joint sticks for the whole cycle and that is the exact solution (the
+    regularised iterations would need ``eps`` to shrink with the vanishing sliding rate and
+    stall on round-off).  None if the joint must slide somewhere.
+    """
+    k = len(v_lin)
+    per = k // n_terms
+    border = np.zeros((k, n_terms))
+    for j in range(n_terms):
+        border[j * per:(j + 1) * per, j] = 1.0
+    a = np.block([[h, border], [border.T, np.zeros((n_terms, n_terms))]])
+    try:
+        phi = np.linalg.solve(a, np.concatenate([v_lin, np.zeros(n_terms)]))[:k]
+    except np.linalg.LinAlgError:
+        return None
+    if np.max(np.abs(h @ phi - v_lin)) > 1e-8 * max(float(np.max(np.abs(v_lin))), 1e-300):
+        return None
+    if bool(np.all(np.abs(phi) < magnitude)):
+        return phi
+    rows = phi.reshape(n_terms, per)
+    centred = (rows - 0.5 * (rows.max(axis=1) + rows.min(axis=1))[:, None]).ravel()
+    return centred if bool(np.all(np.abs(centred) < magnitude)) else None
 
 
 def _friction_jacobian(v_lin: Array, h: Array, magnitude: Array, phi: Array,
@@ -568,10 +617,16 @@ def solve_fet(system: PeriodicSystem, n_elements: int = 8, order: int = 5,
         else:
             phi0 = magnitude * np.tanh(np.concatenate(_rates(system, warm_start, tg)) / eps0)
         start = (phi0, 3 * eps0, eps0)
-    phi, eps, converged, iterations, res = _solve_friction(v_lin, h, magnitude, eps_relative,
-                                                           start=start)
+    locked = _locked_moments(v_lin, h, magnitude, len(system.friction))
+    if locked is not None:
+        # stuck for the whole cycle: the exact Coulomb solution, no regularisation needed
+        phi, converged, iterations, res = locked, True, 0, 0.0
+        eps = eps_relative * max(float(np.max(np.abs(v_lin))), 1e-300)
+    else:
+        phi, eps, converged, iterations, res = _solve_friction(v_lin, h, magnitude,
+                                                               eps_relative, start=start)
     stable = True
-    if converged:
+    if converged and locked is None:
         switched, stable = _switch_branch(v_lin, h, magnitude, phi, eps, eps_relative)
         if switched is not None:
             phi, eps, converged, more, res = switched

@@ -5,6 +5,8 @@ References: the exact steady-state harmonic response of linear systems,
 same equations to a periodic steady state (physics-and-methods.md sec. 8).
 """
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -145,3 +147,46 @@ def test_marching_stops_on_an_unstable_system():
     with pytest.warns(RuntimeWarning, match="diverges"):
         sol = solve_marching(system, max_periods=200)
     assert sol.converged is False and sol.periods < 200
+
+
+def test_rate_influence_by_time_shift_equals_direct_product():
+    # the friction influence matrix gathered from one element's responses (time invariance of a
+    # uniform periodic mesh) is the direct product D J^-1 P, column for column
+    from smartrotor.solve.fet import (
+        CirculantSolver,
+        TimeMesh,
+        _friction_operators,
+        _rate_influence,
+    )
+
+    system, _, _ = random_linear_system(np.random.default_rng(5), n=3, m=2)
+    system = dataclasses.replace(system, friction=(
+        CoulombFriction(np.array([1.0, 0.0, 0.0]), 0.1),
+        CoulombFriction(np.array([0.0, 1.0, -1.0]), 0.05)))
+    for ne in (4, 8):
+        mesh = TimeMesh(system.period, ne, 5, 5)
+        lu = CirculantSolver(system, mesh)
+        p_op, d_op = _friction_operators(system, mesh)
+        direct = np.asarray(d_op @ lu.solve(p_op.toarray()))
+        shifted = _rate_influence(lu, p_op, d_op, 2, mesh)
+        assert np.max(np.abs(shifted - direct)) < 1e-12 * np.max(np.abs(direct))
+
+
+def test_joint_that_never_slips_is_solved_exactly():
+    # friction larger than the drive: the mass is held for the whole cycle (closed form: no
+    # motion); the locked solution needs no regularised iterations
+    system = friction_oscillator(1.5)
+    sol = solve_periodic(system)
+    free = abs(solve_fet(friction_oscillator(0.0)).harmonic("q", 1)[0])
+    assert sol.converged and sol.iterations == 0
+    t = np.linspace(0, system.period, 200)
+    qdot, _ = sol.evaluate(t, derivative=1)
+    assert np.max(np.abs(qdot)) < 1e-8 * free
+    assert np.max(np.abs(sol.friction_moment)) < system.friction[0].magnitude
+
+
+def test_stable_friction_solution_is_not_switched():
+    # det-sign test of the periodic solution (fet._switch_branch): a friction oscillator has a
+    # unique, stable periodic solution, so the check leaves it alone
+    sol = solve_periodic(friction_oscillator(0.4))
+    assert sol.converged and sol.orbit_stable

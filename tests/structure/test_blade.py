@@ -134,13 +134,15 @@ def test_interpolation_reproduces_polynomial_fields_at_any_radius():
 
 
 def test_modes_are_mass_normalised_and_damping_is_modal():
-    model = blade_model(load_rotor("froude"), FROUDE_OMEGA)
+    rotor = load_rotor("froude")
+    model = blade_model(rotor, FROUDE_OMEGA)
     modes = blade_modes(model, 4, 2)
     np.testing.assert_allclose(modes.shapes.T @ model.M @ modes.shapes, np.eye(6), atol=1e-10)
     np.testing.assert_allclose(np.diag(modes.shapes.T @ model.K @ modes.shapes),
                                modes.frequencies**2, rtol=1e-8)  # eigensolver round-off
     c = modal_damping_matrix(model, modes)
-    np.testing.assert_allclose(np.diag(c), 2 * 0.015 * modes.frequencies)
+    zeta = rotor.damping.blade_structural_damping
+    np.testing.assert_allclose(np.diag(c), 2 * zeta * modes.frequencies)
 
 
 def test_rotor_mesh_puts_an_element_on_the_flap_with_the_added_mass():
