@@ -590,17 +590,26 @@ def solve_fet(system: PeriodicSystem, n_elements: int = 8, order: int = 5,
                                                             if fr.magnitude > 0))
     ops = _operators(system, mesh, workspace)
     lu = ops["lu"]
-    y_lin = lu.solve(b)
-    if not system.friction:
-        return _solution(mesh, y_lin, n, m, True, 0, 0.0)
-
-    # friction at `order` Gauss points per element: the rate has `order` coefficients there
-    if "friction" not in ops:
+    n_terms = len(system.friction)
+    if n_terms and "friction" not in ops:
+        # friction at `order` Gauss points per element: the rate has `order` coefficients there
         fmesh = TimeMesh(mesh.period, mesh.n_elements, mesh.order, mesh.order)
         p_op, d_op = _friction_operators(system, fmesh)
-        h = _rate_influence(lu, p_op, d_op, len(system.friction), fmesh)  # rates per unit moment
-        ops["friction"] = (fmesh, p_op, d_op, h)
-    fmesh, p_op, d_op, h = ops["friction"]
+        if isinstance(lu, CirculantSolver):
+            # the load and the unit moments of element 0 in one batched solve
+            cols = _element_columns(n_terms, fmesh)
+            both = lu.solve(np.column_stack([b, p_op[:, cols].toarray()]))
+            y_lin, resp0 = both[:, 0], both[:, 1:]
+            h = _gather_influence(np.asarray(d_op @ resp0), n_terms, fmesh)
+        else:
+            y_lin, resp0 = lu.solve(b), None
+            h = np.asarray(d_op @ lu.solve(p_op.toarray()))
+        ops["friction"] = (fmesh, p_op, d_op, h, resp0)   # h: rates per unit moment
+    else:
+        y_lin = lu.solve(b)
+    if not n_terms:
+        return _solution(mesh, y_lin, n, m, True, 0, 0.0)
+    fmesh, p_op, d_op, h, resp0 = ops["friction"]
     v_lin = d_op @ y_lin
     ng = fmesh.n_elements * fmesh.n_gauss
     magnitude = np.repeat([fr.magnitude for fr in system.friction], ng)
@@ -635,7 +644,10 @@ def solve_fet(system: PeriodicSystem, n_elements: int = 8, order: int = 5,
             warnings.warn("the periodic solution with friction is unstable (a Floquet multiplier "
                           "> 1) and no stable periodic solution was found from it; a time-marching "
                           "response would differ", RuntimeWarning, stacklevel=2)
-    y = y_lin - lu.solve(p_op @ phi)
+    if resp0 is not None:
+        y = y_lin - _friction_response(resp0, phi, n_terms, fmesh)
+    else:
+        y = y_lin - lu.solve(p_op @ phi)
     if not converged:
         warnings.warn(f"FET friction iterations did not converge (residual {res:.2e})",
                       RuntimeWarning, stacklevel=2)
@@ -672,27 +684,51 @@ def _operators(system: PeriodicSystem, mesh: TimeMesh, workspace: dict | None) -
     return ops
 
 
-def _rate_influence(lu, p_op: sp.csc_matrix, d_op: sp.csr_matrix, n_terms: int,
-                    mesh: TimeMesh) -> Array:
-    """Rubbing rates at the Gauss points per unit friction moment, ``H = D J^-1 P``.
+def _element_columns(n_terms: int, mesh: TimeMesh) -> Array:
+    """Return the indices of the friction unknowns of element 0 (all terms and Gauss points)."""
+    ne, ng = mesh.n_elements, mesh.n_gauss
+    return (np.arange(n_terms)[:, None] * ne * ng + np.arange(ng)[None, :]).ravel()
+
+
+def _gather_influence(h0: Array, n_terms: int, mesh: TimeMesh) -> Array:
+    """Rubbing rates at the Gauss points per unit friction moment, ``H = D J^-1 P``, from ``h0``.
 
     With the block-circulant solver the system is time-invariant on a uniform mesh, so a unit
     moment at a Gauss point of element ``e`` gives the response to the same moment in element 0
-    shifted by ``e`` elements: only the ``n_terms * n_gauss`` columns of element 0 are solved and
-    the rest of H is gathered from them (``ne`` times fewer solves than the direct product).
+    shifted by ``e`` elements: only the ``n_terms * n_gauss`` columns of element 0 (``h0``) are
+    solved and the rest of H is gathered from them (``ne`` times fewer solves than the direct
+    product).
     """
-    if not isinstance(lu, CirculantSolver):
-        return np.asarray(d_op @ lu.solve(p_op.toarray()))
     ne, ng = mesh.n_elements, mesh.n_gauss
-    k = np.arange(n_terms)[:, None]
-    g = np.arange(ng)[None, :]
-    first = (k * ne * ng + g).ravel()                          # columns of element 0
-    h0 = np.asarray(d_op @ lu.solve(p_op[:, first].toarray()))  # (kg, n_terms * ng)
     kk, ee, gg = (a.ravel() for a in np.meshgrid(np.arange(n_terms), np.arange(ne),
                                                  np.arange(ng), indexing="ij"))
     rows = kk[:, None] * ne * ng + np.mod(ee[:, None] - ee[None, :], ne) * ng + gg[:, None]
     cols = kk[None, :] * ng + gg[None, :]
     return h0[rows, cols]
+
+
+def _rate_influence(lu, p_op: sp.csc_matrix, d_op: sp.csr_matrix, n_terms: int,
+                    mesh: TimeMesh) -> Array:
+    """``H = D J^-1 P`` (see :func:`_gather_influence`; direct product without the circulant)."""
+    if not isinstance(lu, CirculantSolver):
+        return np.asarray(d_op @ lu.solve(p_op.toarray()))
+    cols = _element_columns(n_terms, mesh)
+    return _gather_influence(np.asarray(d_op @ lu.solve(p_op[:, cols].toarray())), n_terms,
+                             mesh)
+
+
+def _friction_response(resp0: Array, phi: Array, n_terms: int, mesh: TimeMesh) -> Array:
+    """``J^-1 P phi`` from the responses ``resp0`` to the unit moments of element 0.
+
+    The response to the moments of element ``e`` is that of element 0 shifted by ``e`` cells,
+    so the sum over elements is a circular convolution over the cells, done by FFT.
+    """
+    ne, ng = mesh.n_elements, mesh.n_gauss
+    r = resp0.reshape(ne, -1, n_terms * ng)                       # (cell, block, column)
+    f = phi.reshape(n_terms, ne, ng).transpose(1, 0, 2).reshape(ne, n_terms * ng)
+    out = np.fft.irfft(np.fft.rfft(r, axis=0) @ np.fft.rfft(f, axis=0)[:, :, None], n=ne,
+                       axis=0)
+    return out.reshape(-1)
 
 
 def _gauss_times(mesh: TimeMesh) -> Array:
