@@ -78,7 +78,8 @@ def campaign_summary(processed: str | Path) -> dict[str, Any]:
     Parameters
     ----------
     processed : path-like
-        ``data/processed/<campaign>`` with ``test_points.csv`` and ``ringdowns.csv``.
+        ``data/processed/<campaign>`` with ``test_points.csv``, ``ringdowns.csv`` and (if the
+        model was run) ``predictions.csv``.
     """
     import pandas as pd
 
@@ -92,6 +93,12 @@ def campaign_summary(processed: str | Path) -> dict[str, Any]:
         status = table["status"] if "status" in table else pd.Series(["ok"] * len(table))
         failed = int((status == "failed").sum())
         parts.append(f"{len(table)} {label} records" + (f" ({failed} failed)" if failed else ""))
+    path = folder / "predictions.csv"
+    if path.exists():
+        table = pd.read_csv(path)
+        err = table["error"].notna().sum() if "error" in table else 0
+        parts.append(f"{len(table)} model predictions" + (f" ({err} with an error or warning)"
+                                                          if err else ""))
     return {"name": folder.name, "href": "", "summary": "; ".join(parts)}
 
 

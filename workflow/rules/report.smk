@@ -4,6 +4,7 @@ rule report_index:
     input:
         rotors=expand(str(PROCESSED / "rotors" / "{rotor}.json"), rotor=config["rotors"]),
         campaigns=SIG_CAMPAIGN_TARGETS,
+        predictions=MODEL_TARGETS,
     output:
         REPORTS / "index.html",
     script:

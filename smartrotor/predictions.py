@@ -1,0 +1,219 @@
+"""The coupled model at every test point of a campaign (``predictions.csv``).
+
+A campaign's ``test_points.csv`` (one row per response record: run-sheet fields and the measured
+rotor speed) is turned into the model's prediction at the same conditions, so that measurement
+and model can be correlated row by row (join on ``run_id``).  The conditions are taken from the
+test itself where it measured them (rotor speed from the 1/rev pulse, drive frequency from the
+drive channel) and from the run sheet otherwise; the facility sets the environment
+(``hover_stand`` → hover in sea-level air, ``vacuum_chamber`` → vacuum at 3 mbar).
+
+Every row says which conditions and parameters were used (rotor file and its SHA-256, friction
+coefficient, actuator damping, bearing, software version) and whether the solution converged and
+is stable; a row whose inputs are missing or rejected by the model carries the reason in
+``error`` instead of numbers.  Nothing here reads records or knows about the physics beyond
+:func:`smartrotor.predict_sweep`.
+"""
+
+from __future__ import annotations
+
+import csv
+import hashlib
+import math
+import warnings
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from smartrotor import __version__
+from smartrotor.config import BUNDLED, Rotor, load_rotor, resolve_rotor_path
+from smartrotor.errors import ConfigError, InputError, SmartrotorError
+from smartrotor.fileio import atomic_write
+from smartrotor.model import predict
+
+ENVIRONMENT = {"hover_stand": "hover", "vacuum_chamber": "vacuum"}
+
+#: Columns of predictions.csv: identification, conditions used, model outputs, provenance.
+COLUMNS = [
+    "run_id", "series", "status",
+    "rpm", "excitation_hz", "harmonic", "voltage_rms", "ac_bias", "collective_deg", "bearing",
+    "environment",
+    "flap_amplitude_deg", "flap_phase_deg", "flap_half_peak_to_peak_deg",
+    "root_vertical_shear_amplitude_N", "root_vertical_shear_phase_deg", "thrust_amplitude_N",
+    "root_flap_moment_amplitude_Nm", "root_torque_amplitude_Nm",
+    "tip_twist_amplitude_deg", "steady_thrust_per_blade_N",
+    "converged", "stable", "time_elements",
+    "mu", "zeta", "friction_moment_Nm", "solver",
+    "rotor", "rotor_file", "rotor_sha256", "software_version", "error",
+]
+
+_OUTPUTS = [
+    "flap_amplitude_deg", "flap_phase_deg", "flap_half_peak_to_peak_deg",
+    "root_vertical_shear_amplitude_N", "root_vertical_shear_phase_deg", "thrust_amplitude_N",
+    "root_flap_moment_amplitude_Nm", "root_torque_amplitude_Nm", "tip_twist_amplitude_deg",
+    "steady_thrust_per_blade_N", "converged", "stable", "time_elements", "friction_moment_Nm",
+    "solver",
+]
+
+
+def _number(row: Mapping[str, Any], key: str) -> float | None:
+    value = row.get(key)
+    if value is None or (isinstance(value, str) and not value.strip()):
+        return None
+    try:
+        out = float(value)
+    except (TypeError, ValueError):
+        return None
+    return out if math.isfinite(out) else None
+
+
+def _flag(row: Mapping[str, Any], key: str) -> bool | None:
+    value = row.get(key)
+    if isinstance(value, bool):
+        return value
+    text = str(value or "").strip().lower()
+    if text in ("true", "yes", "1"):
+        return True
+    if text in ("false", "no", "0"):
+        return False
+    return None
+
+
+def conditions(row: Mapping[str, Any], facility: str) -> dict[str, Any]:
+    """Model inputs of one test point (keyword arguments of :func:`smartrotor.predict`).
+
+    Parameters
+    ----------
+    row : mapping
+        A row of ``test_points.csv``: run-sheet fields (``rpm`` [rpm], ``excitation_hz`` [Hz],
+        ``voltage_rms`` [V], ``ac_bias`` [-], ``collective_deg`` [deg], ``bearing``) and, where the
+        record was analysed, ``measured_rpm`` [rpm] and ``drive_frequency_hz`` [Hz], which take
+        precedence over the nominal values.
+    facility : {"hover_stand", "vacuum_chamber"}
+
+    Raises
+    ------
+    InputError
+        Naming the missing or unusable field.
+    """
+    if facility not in ENVIRONMENT:
+        raise InputError(f"facility must be one of {', '.join(ENVIRONMENT)} (got {facility!r})")
+    rpm = _number(row, "measured_rpm")
+    if rpm is None:
+        rpm = _number(row, "rpm")
+    hz = _number(row, "drive_frequency_hz")
+    if hz is None:
+        hz = _number(row, "excitation_hz")
+    voltage = _number(row, "voltage_rms")
+    for name, value in (("rpm", rpm), ("excitation_hz", hz), ("voltage_rms", voltage)):
+        if value is None:
+            raise InputError(f"{name} missing or not a number")
+    ac_bias = _number(row, "ac_bias")
+    collective = _number(row, "collective_deg")
+    out: dict[str, Any] = dict(rpm=rpm, excitation_hz=hz, voltage_rms=voltage,
+                               ac_bias=1.0 if ac_bias is None else ac_bias,
+                               collective_deg=0.0 if collective is None else collective,
+                               environment=ENVIRONMENT[facility])
+    bearing = _flag(row, "bearing")
+    if bearing is not None:
+        out["bearing"] = bearing
+    return out
+
+
+def predict_test_points(rotor: Rotor, rows: list[Mapping[str, Any]], facility: str,
+                        provenance: Mapping[str, Any] | None = None) -> list[dict[str, Any]]:
+    """Predict every test point; one output row per input row, in order.
+
+    Rows sharing a rotor speed, collective and bearing reuse the assembled model (as
+    :func:`smartrotor.predict_sweep`).  A row the model cannot take (missing field, non-physical
+    value, drive beyond the depoling limit) gets its reason in ``error`` and no numbers.
+    """
+    cache: dict = {}
+    extra = dict(provenance or {})
+    out = []
+    for row in rows:
+        rec: dict[str, Any] = {"run_id": row.get("run_id"), "series": row.get("series"),
+                               "status": row.get("status"), **extra}
+        try:
+            kw = conditions(row, facility)
+            rec.update(kw)
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", RuntimeWarning)   # reported in the row
+                p = predict(rotor, cache=cache, **kw)
+        except SmartrotorError as exc:
+            rec["error"] = str(exc)
+            out.append(rec)
+            continue
+        rec["harmonic"] = kw["excitation_hz"] / (kw["rpm"] / 60.0) if kw["rpm"] > 0 else None
+        rec["bearing"] = p.parameters["bearing"]
+        rec["mu"] = p.parameters["mu"]
+        rec["zeta"] = p.parameters["zeta"]
+        rec.update({k: getattr(p, k) for k in _OUTPUTS})
+        if not p.converged:
+            rec["error"] = "solution did not converge"
+        elif not p.stable:
+            rec["error"] = ("coupled system unstable at this condition (flutter or unstable "
+                            "periodic solution); the periodic response would not be observed")
+        out.append(rec)
+    return out
+
+
+def rotor_reference(campaign_dir: Path, spec: str) -> tuple[Rotor, dict[str, Any]]:
+    """Load a campaign's rotor (bundled name, or a YAML path relative to the campaign folder)."""
+    if spec in BUNDLED:
+        path = resolve_rotor_path(spec)
+    else:
+        path = Path(spec)
+        if not path.is_absolute() and (campaign_dir / path).exists():
+            path = campaign_dir / path
+    rotor = load_rotor(path)
+    digest = hashlib.sha256(Path(path).read_bytes()).hexdigest()
+    return rotor, {"rotor": rotor.name, "rotor_file": str(spec), "rotor_sha256": digest,
+                   "software_version": __version__}
+
+
+def _cell(value: Any) -> str:
+    if value is None:
+        return ""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return "" if not math.isfinite(value) else f"{value:.10g}"
+    return str(value)
+
+
+def predict_campaign(campaign_dir: str | Path, test_points: str | Path,
+                     out_csv: str | Path) -> int:
+    """Write ``predictions.csv`` for a campaign (atomically); return the number of rows.
+
+    Raises
+    ------
+    ConfigError
+        If ``campaign.yaml`` or the rotor it names is invalid (message names the file).
+    InputError
+        If ``test_points.csv`` cannot be read.
+    """
+    from smartrotor.records.campaign import load_campaign
+
+    folder = Path(campaign_dir)
+    campaign = load_campaign(folder)
+    try:
+        rotor, provenance = rotor_reference(folder, str(campaign.data["rotor"]))
+    except ConfigError as exc:
+        raise ConfigError(f"{folder / 'campaign.yaml'}: key 'rotor': {exc}") from exc
+    try:
+        with open(test_points, newline="", encoding="utf8") as handle:
+            rows = list(csv.DictReader(handle))
+    except OSError as exc:
+        raise InputError(f"{test_points}: cannot read ({exc.strerror})") from exc
+    rows = [r for r in rows if (r.get("test") or "response") == "response"]
+    result = predict_test_points(rotor, rows, campaign.data["facility"], provenance)
+
+    def _write(tmp: Path) -> None:
+        with open(tmp, "w", newline="", encoding="utf8") as handle:
+            writer = csv.writer(handle, lineterminator="\n")
+            writer.writerow(COLUMNS)
+            for r in result:
+                writer.writerow([_cell(r.get(c)) for c in COLUMNS])
+
+    atomic_write(out_csv, _write)
+    return len(result)

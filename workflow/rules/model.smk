@@ -1,0 +1,36 @@
+# Model: one job per campaign predicting every response test point with the coupled model
+# (smartrotor.predictions).  Inputs: the campaign's test points, campaign.yaml (facility, rotor)
+# and the rotor file, so editing a rotor configuration reruns the predictions of the campaigns
+# that use it and nothing else.
+
+
+def _model_rotor_file(wildcards):
+    import yaml
+
+    from smartrotor.config import BUNDLED, resolve_rotor_path
+
+    folder = Path(SIG_RAW) / wildcards.campaign
+    with open(folder / "campaign.yaml", encoding="utf8") as handle:
+        spec = str((yaml.safe_load(handle) or {}).get("rotor", ""))
+    if spec in BUNDLED:
+        return str(resolve_rotor_path(spec))
+    path = Path(spec)
+    return str(path if path.is_absolute() or not (folder / path).exists() else folder / path)
+
+
+MODEL_TARGETS = [f"{SIG_PROCESSED}/{c}/predictions.csv" for c in SIG_CAMPAIGNS]
+
+
+rule predict_campaign:
+    input:
+        test_points=f"{SIG_PROCESSED}/{{campaign}}/test_points.csv",
+        campaign=f"{SIG_RAW}/{{campaign}}/campaign.yaml",
+        rotor=_model_rotor_file,
+    output:
+        f"{SIG_PROCESSED}/{{campaign}}/predictions.csv",
+    params:
+        campaign_dir=lambda wc: f"{SIG_RAW}/{wc.campaign}",
+    wildcard_constraints:
+        campaign=r"[^/]+",
+    script:
+        "../scripts/predict_campaign.py"
