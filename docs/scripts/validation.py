@@ -700,12 +700,12 @@ def render(validation: Sequence[Row], calibration: Sequence[Row], runner: Runner
         f"({n_nc} not converged, {n_err} raised)"
         + (f"; slowest {slowest['seconds']:.2f} s ({_kw(slowest['kwargs'])})" if slowest
            else ""),
-        f"- flutter check: {len(unstable)} of {n_pred} predicted systems have an unstable "
-        "eigenvalue (`Prediction.stable` is False): "
+        f"- stability check: {len(unstable)} of {n_pred} predicted systems have an unstable "
+        "eigenvalue or an unstable periodic solution (`Prediction.stable` is False): "
         + ("; ".join(sorted({_kw(x['kwargs']) for x in unstable})[:6])
            + (" ..." if len(unstable) > 6 else "") if unstable else "none")
-        + ". Their periodic responses would not be observed on a real rotor; see "
-        "docs/coupled.md (flap-bending flutter of the unbalanced Froude flap).",
+        + ". The Froude blade damping is identified from the requirement that the tested rotor "
+        "was stable (docs/calibration.md); see docs/coupled.md.",
         "- source of the paper values: Koratkar & Chopra (2000), AIAA J. 38(7), sec. IV–V, "
         "Figs. 7–11, 14–16, 20, 26–28 (numbers as stated in the text).",
         "- the rotor configurations (`config/rotors/*.yaml`) were calibrated to the C-items "
@@ -749,17 +749,19 @@ regenerated on every run. Re-read it when the model changes.*
   calibration: C7 and C9 fix the Mach bender and the no-bearing friction; V9/V10 only swap the
   friction coefficient for the paper's 0.05 and the bearing's contact annulus. V11 sits at the low
   end of the paper's 5-10 deg, consistent with the paper's own "+-5 deg can be achieved".
-- **The Froude hover predictions are flutter-unstable** (see the flutter check above and
-  docs/coupled.md): the actuator mode in air couples with blade torsion (5.4/rev) and the third
-  flap mode (6.55/rev) through the inertia of the unbalanced flap (c.g. 0.2 in aft of the hinge,
-  47 mm aft of the elastic axis). The periodic responses in the tables are what the paper's FET
-  method computes, but a real rotor would not show them; the closeness to flutter inflates the
-  Froude loads, twist and coupling effects (V3-V8). The paper's rotor was stable, so its
-  unpublished blade and bender properties put these modes apart; the assumed ones here do not.
+- **Froude stability.** With the first-guess 1.5 % blade damping the Froude hover predictions
+  were flutter-unstable (a bending-flap flutter of the unbalanced flap, c.g. 0.2 in aft of the
+  hinge and 47 mm aft of the elastic axis, with the third flap mode at 6.55/rev). The blade
+  damping is now identified as 4.5 % from the fact that the rotor was tested there (a stability
+  constraint, not a V-item); the coupled mode at 97 Hz is still lightly damped (about 0.8 %), so
+  the Froude loads, twist and coupling effects (V3-V8) are near-resonant responses and sensitive
+  to the unpublished blade properties. The change moved the Froude loads and amplitudes by up to
+  20 % (3/rev shear 5.85 -> 4.73 N, 5/rev flap 4.47 -> 4.93 deg; V7's coupling effect from -8.2
+  to -5.5 %) and changed no pass/fail result.
 - **Froude flap amplitude rises too little with frequency** (V2): the model's first actuator mode
   at 900 rpm is above 5/rev in air, so the 4/rev resonant rise of the paper's Fig. 15 is weak.
   The bender-flap natural frequency was not a calibration item.
-- **Blade loads and twist are too large** (V3, V4, V5). Besides the flutter proximity: (i)
+- **Blade loads and twist are too large** (V3, V4, V5). Besides the lightly damped mode: (i)
   thin-airfoil flap lift and moment with no flap-effectiveness reduction for gap and boundary
   layer (real plain flaps reach 50-70 % of thin-airfoil values); (ii) C4 fixes the torsion
   frequency, i.e. GJ over the pitch inertia, not GJ itself, and the twist scales with 1/GJ.
@@ -767,8 +769,8 @@ regenerated on every run. Re-read it when the model changes.*
   active blade (the paper's Fig. 9 speaks of "the active blade") it would be half.
 - **Coupling effects (V6, V7)**: the aerodynamic coupling has the paper's sign and size. The
   inertial coupling of the unbalanced flap has the opposite sign at 3/rev, just below the second
-  flap mode (3.21/rev) where the phase of the blade's acceleration at the flap turns (and close
-  to the flutter boundary). With the flap mass balanced the inertial coupling has almost no
+  flap mode (3.21/rev) where the phase of the blade's acceleration at the flap turns (and near
+  the lightly damped coupled mode). With the flap mass balanced the inertial coupling has almost no
   effect, as the paper says.
 - **V12**: the amplitude-vs-arm curve is flat near its maximum; the optimum is the impedance
   match between bender tip stiffness and the external hinge stiffness seen through the arm, so a
