@@ -279,10 +279,10 @@ class CirculantSolver:
         cells = _cell_blocks(mesh.period, ne, p, mesh.n_gauss)   # St, Dt, Mt: (t0, next, prev)
         blocks = _system_blocks(system)                          # for St, Dt, Mt respectively
         z = np.exp(2j * np.pi * np.arange(ne // 2 + 1) / ne)[:, None, None]
-        jk = np.zeros((len(z), p, self.nt, p, self.nt), dtype=complex)
-        for (t0, t_next, t_prev), sysm in zip(cells, blocks, strict=True):
-            jk += np.einsum("kab,ij->kaibj", t0 + t_next * z + t_prev / z, sysm)
-        self.matrices = jk.reshape(len(z), self.block, self.block)
+        # J(z) = J_same + J_next z + J_prev / z with real cell blocks assembled once
+        same, nxt, prev = (sum(np.kron(c[i], sysm) for c, sysm in zip(cells, blocks, strict=True))
+                           for i in range(3))
+        self.matrices = same[None] + nxt[None] * z + prev[None] / z
         self.inverse: Array | None = None
         self.solves = 0
 
