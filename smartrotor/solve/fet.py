@@ -460,35 +460,41 @@ def _newton_friction(v_lin: Array, h: Array, magnitude: Array, phi: Array, eps: 
     return phi, res < tol, max_iter, res
 
 
-def _locked_moments(v_lin: Array, h: Array, magnitude: Array, n_terms: int) -> Array | None:
+def _locked_moments(v_lin: Array, h: Array, magnitude: Array, n_terms: int,
+                    mesh: TimeMesh) -> Array | None:
     """Friction moments that hold every rubbing coordinate still, if friction can.
 
-    With the rubbing rates zero at every Gauss point, ``H phi = v_lin``.  A moment constant in
-    time gives no rate (it only shifts the static position), so H is singular and the mean
-    holding moment of each term is indeterminate, as the position at which a stuck joint stays
-    is: the solution with zero mean (the frictionless mean position) is taken, or else the one
-    that centres the moments within the Coulomb limits.  If the moments are within the limit
-    everywhere the joint sticks for the whole cycle and that is the exact solution (the
-    regularised iterations would need ``eps`` to shrink with the vanishing sliding rate and
-    stall on round-off).  None if the joint must slide somewhere.
+    With the rubbing rates zero at every Gauss point, ``H phi = v_lin``.  H is singular: a
+    moment constant in time gives no rate (it only shifts the static position, which a stuck
+    joint leaves indeterminate), and a pattern alternating between the Gauss points has no
+    generalised load on the polynomial basis.  H is block circulant over the elements (time
+    invariance on a uniform mesh), so the minimum-norm solution is found frequency by frequency
+    with ``n_elements`` pseudo-inverses of ``n_terms * n_gauss`` square blocks; if its moments
+    are within the Coulomb limit everywhere (after centring the indeterminate mean within the
+    limits), the joint sticks for the whole cycle and that is the exact solution (the regularised
+    iterations would need ``eps`` to shrink with the vanishing sliding rate and stall on
+    round-off).  None if the joint must slide somewhere.
     """
-    k = len(v_lin)
-    per = k // n_terms
-    border = np.zeros((k, n_terms))
-    for j in range(n_terms):
-        border[j * per:(j + 1) * per, j] = 1.0
-    a = np.block([[h, border], [border.T, np.zeros((n_terms, n_terms))]])
-    try:
-        phi = np.linalg.solve(a, np.concatenate([v_lin, np.zeros(n_terms)]))[:k]
-    except np.linalg.LinAlgError:
+    ne, ng = mesh.n_elements, mesh.n_gauss
+    if v_lin.size != n_terms * ne * ng:
         return None
+    idx = (np.arange(n_terms)[None, :, None] * ne * ng + np.arange(ne)[:, None, None] * ng
+           + np.arange(ng)[None, None, :]).reshape(ne, -1)           # (element, term * gauss)
+    blocks = h[idx[:, :, None], idx[0][None, None, :]]              # C_d = H[elem d, elem 0]
+    c_hat = np.fft.fft(blocks, axis=0)
+    v_hat = np.fft.fft(v_lin[idx], axis=0)
+    u, sv, vh = np.linalg.svd(c_hat)
+    keep = sv > 1e-10 * max(float(sv.max()), 1e-300)      # drop the null directions
+    inv_sv = np.where(keep, 1.0 / np.where(keep, sv, 1.0), 0.0)
+    phi_hat = np.einsum("kba,kb,kcb,kc->ka", vh.conj(), inv_sv, u.conj(), v_hat)
+    phi = np.empty_like(v_lin)
+    phi[idx] = np.fft.ifft(phi_hat, axis=0).real
     if np.max(np.abs(h @ phi - v_lin)) > 1e-8 * max(float(np.max(np.abs(v_lin))), 1e-300):
         return None
-    if bool(np.all(np.abs(phi) < magnitude)):
-        return phi
-    rows = phi.reshape(n_terms, per)
-    centred = (rows - 0.5 * (rows.max(axis=1) + rows.min(axis=1))[:, None]).ravel()
-    return centred if bool(np.all(np.abs(centred) < magnitude)) else None
+    rows = phi.reshape(n_terms, -1)
+    rows = rows - 0.5 * (rows.max(axis=1) + rows.min(axis=1))[:, None]
+    phi = rows.ravel()
+    return phi if bool(np.all(np.abs(phi) < magnitude)) else None
 
 
 def _friction_jacobian(v_lin: Array, h: Array, magnitude: Array, phi: Array,
@@ -626,7 +632,7 @@ def solve_fet(system: PeriodicSystem, n_elements: int = 8, order: int = 5,
         else:
             phi0 = magnitude * np.tanh(np.concatenate(_rates(system, warm_start, tg)) / eps0)
         start = (phi0, 3 * eps0, eps0)
-    locked = _locked_moments(v_lin, h, magnitude, len(system.friction))
+    locked = _locked_moments(v_lin, h, magnitude, len(system.friction), fmesh)
     if locked is not None:
         # stuck for the whole cycle: the exact Coulomb solution, no regularisation needed
         phi, converged, iterations, res = locked, True, 0, 0.0
