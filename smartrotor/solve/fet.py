@@ -433,16 +433,14 @@ def _newton_friction(v_lin: Array, h: Array, magnitude: Array, phi: Array, eps: 
     cannot decrease at all (round-off), a residual below ``_FLOOR_TOL`` is accepted.
     """
     res = np.inf
-    diag = np.diag_indices(len(phi))
+    row_size = np.max(np.abs(h), axis=1)
     for it in range(max_iter):
         th = np.tanh((v_lin - h @ phi) / eps)
         g = phi - magnitude * th
         res = float(np.max(np.abs(g) / magnitude))
         if res < tol:
             return phi, True, it, res
-        jac = h * (magnitude * (1.0 - th**2) / eps)[:, None]
-        jac[diag] += 1.0
-        step = np.linalg.solve(jac, -g)
+        step = _newton_step(h, magnitude * (1.0 - th**2) / eps, g, row_size)
         t = 1.0
         while True:
             trial = phi + t * step
@@ -458,6 +456,29 @@ def _newton_friction(v_lin: Array, h: Array, magnitude: Array, phi: Array, eps: 
     th = np.tanh((v_lin - h @ phi) / eps)
     res = float(np.max(np.abs(phi - magnitude * th) / magnitude))
     return phi, res < tol, max_iter, res
+
+
+def _newton_step(h: Array, d: Array, g: Array, row_size: Array) -> Array:
+    """Solve ``(I + diag(d) H) x = -g``, condensed onto the points that are near sticking.
+
+    Where the joint slides fast, ``tanh`` is saturated and ``d = |h_f| sech^2(v/eps)/eps``
+    vanishes (below 1e-300 for ``|v| > 350 eps``); those rows are the identity to round-off
+    (``d_i max|H_i| < 1e-15``) and are eliminated, so the dense solve has only the size of the
+    set of points near a stick or a reversal (a few per cent of the cycle on a sliding flap).
+    """
+    active = d * row_size >= 1e-15
+    if active.all():
+        jac = h * d[:, None]
+        jac[np.diag_indices_from(jac)] += 1.0
+        return np.linalg.solve(jac, -g)
+    x = -g.copy()
+    if active.any():
+        a = np.flatnonzero(active)
+        f = np.flatnonzero(~active)
+        jac = h[np.ix_(a, a)] * d[a][:, None]
+        jac[np.diag_indices_from(jac)] += 1.0
+        x[a] = np.linalg.solve(jac, -g[a] - d[a] * (h[np.ix_(a, f)] @ x[f]))
+    return x
 
 
 def _locked_moments(v_lin: Array, h: Array, magnitude: Array, n_terms: int,
