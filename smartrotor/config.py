@@ -29,6 +29,7 @@ import os
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
+from types import MappingProxyType
 from typing import Any
 
 import yaml
@@ -320,7 +321,7 @@ class Rotor:
             unit = old.unit if old else ""
             prov[f"{section}.{name}"] = Parameter(f"{section}.{name}", value, unit, "override",
                                                   "set by the caller")
-        return dataclasses.replace(rotor, provenance=prov)
+        return dataclasses.replace(rotor, provenance=MappingProxyType(prov))
 
 
 # --------------------------------------------------------------------------------------------
@@ -567,7 +568,8 @@ def rotor_from_mapping(data: Any, file: str = "<rotor>", source_file: str = "") 
     materials = {str(name): _load_dataclass(Material, spec, file, f"materials.{name}", prov)
                  for name, spec in raw_mat.items()}
     rotor = Rotor(name=data["name"], description=data["description"].strip(),
-                  materials=materials, provenance=prov, source_file=source_file, **sections)
+                  materials=MappingProxyType(materials), provenance=MappingProxyType(prov),
+                  source_file=source_file, **sections)
     _cross_checks(rotor, file)
     return rotor
 

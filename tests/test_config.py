@@ -195,3 +195,16 @@ def test_loading_an_unchanged_file_returns_the_same_rotor_and_an_edited_one_is_r
                     encoding="utf-8")
     c = load_rotor(path)
     assert c is not a and c.drive.rated_voltage_rms == pytest.approx(90.0)
+
+
+def test_shared_rotor_mappings_are_read_only():
+    # load_rotor returns the same object for an unchanged file, so its mappings cannot be
+    # mutated in place (that would change every later load); with_values makes a new Rotor
+    rotor = load_rotor("mach")
+    with pytest.raises(TypeError):
+        rotor.materials["pzt5h"] = None
+    with pytest.raises(TypeError):
+        rotor.provenance["drive.rated_voltage_rms"] = None
+    changed = rotor.with_values(**{"drive.rated_voltage_rms": 90.0})
+    assert changed.provenance["drive.rated_voltage_rms"].source == "override"
+    assert load_rotor("mach").provenance["drive.rated_voltage_rms"].source == "paper"

@@ -554,7 +554,7 @@ def _switch_branch(v_lin: Array, h: Array, magnitude: Array, phi: Array, eps: fl
     if sign > 0:
         return None, True
     w, vecs = np.linalg.eig(jac)
-    candidates = [i for i in np.argsort(w.real)
+    candidates = [i for i in np.argsort(np.abs(w))       # nearest the crossing first
                   if w[i].real < 0 and abs(w[i].imag) <= 1e-9 * abs(w[i])]
     for i in candidates:
         e = vecs[:, i].real
@@ -694,9 +694,13 @@ def _operators(system: PeriodicSystem, mesh: TimeMesh, workspace: dict | None) -
     """Factorised FET operator of ``system`` on ``mesh``, from ``workspace`` if it has it.
 
     The workspace keeps the ``_WORKSPACE_ENTRIES`` most recently used (period, mesh) entries
-    (a 32-element operator of the coupled model is a few MB).
+    (a 32-element operator of the coupled model is a few MB).  The key includes the selectors
+    of the active friction terms (terms with zero magnitude are dropped before this), so two
+    systems that differ in which joints rub do not share friction operators; the matrices
+    themselves must be those the workspace was made for (a model's workspace).
     """
-    key = (mesh.period, mesh.n_elements, mesh.order, mesh.n_gauss, len(system.friction))
+    key = (mesh.period, mesh.n_elements, mesh.order, mesh.n_gauss,
+           tuple(np.asarray(fr.selector, dtype=float).tobytes() for fr in system.friction))
     store = None if workspace is None else workspace.setdefault("fet", OrderedDict())
     if store is not None and key in store:
         store.move_to_end(key)

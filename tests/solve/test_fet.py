@@ -164,11 +164,12 @@ def test_rate_influence_by_time_shift_equals_direct_product():
         CoulombFriction(np.array([1.0, 0.0, 0.0]), 0.1),
         CoulombFriction(np.array([0.0, 1.0, -1.0]), 0.05)))
     for ne in (4, 8):
-        mesh = TimeMesh(system.period, ne, 5, 5)
+        mesh = TimeMesh(system.period, ne, 5, 10)        # the solver's quadrature
+        fmesh = TimeMesh(system.period, ne, 5, 5)        # friction at `order` Gauss points
         lu = CirculantSolver(system, mesh)
-        p_op, d_op = _friction_operators(system, mesh)
+        p_op, d_op = _friction_operators(system, fmesh)
         direct = np.asarray(d_op @ lu.solve(p_op.toarray()))
-        shifted = _rate_influence(lu, p_op, d_op, 2, mesh)
+        shifted = _rate_influence(lu, p_op, d_op, 2, fmesh)
         assert np.max(np.abs(shifted - direct)) < 1e-12 * np.max(np.abs(direct))
 
 
@@ -190,3 +191,19 @@ def test_stable_friction_solution_is_not_switched():
     # unique, stable periodic solution, so the check leaves it alone
     sol = solve_periodic(friction_oscillator(0.4))
     assert sol.converged and sol.orbit_stable
+
+
+def test_workspace_does_not_mix_systems_that_rub_on_different_coordinates():
+    # review finding: two systems with the same period and mesh but friction on different
+    # coordinates (the other term at zero magnitude) must not share friction operators
+    system, _, _ = random_linear_system(np.random.default_rng(9), n=3, m=0)
+    s1, s2 = np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0])
+    a = dataclasses.replace(system, friction=(CoulombFriction(s1, 0.0),
+                                              CoulombFriction(s2, 20.0)))
+    b = dataclasses.replace(system, friction=(CoulombFriction(s1, 20.0),
+                                              CoulombFriction(s2, 0.0)))
+    workspace: dict = {}
+    solve_fet(a, workspace=workspace)
+    shared = solve_fet(b, workspace=workspace)
+    cold = solve_fet(b)
+    np.testing.assert_allclose(shared.q, cold.q, rtol=0, atol=1e-9 * np.max(np.abs(cold.q)))
