@@ -48,7 +48,7 @@ from smartrotor.hinge import (
     flap_propeller_stiffness,
     hinge_offset_from_feathering_axis,
 )
-from smartrotor.solve.system import CoulombFriction, PeriodicSystem
+from smartrotor.solve.system import CoulombFriction, PeriodicSystem, state_matrix
 from smartrotor.structure import drive
 from smartrotor.structure.bender import bender_model, bender_modes, bender_profile
 from smartrotor.structure.blade import BladeModel, blade_model, blade_modes, interpolation
@@ -432,17 +432,7 @@ def stability(system: PeriodicSystem) -> tuple[float, float]:
     frequency_hz : float
         Damped frequency of that mode [Hz].
     """
-    n, m = system.n, system.m
-    minv = np.linalg.inv(system.M)
-    a = np.zeros((2 * n + m, 2 * n + m))
-    a[:n, n:2 * n] = np.eye(n)
-    a[n:2 * n, :n] = -minv @ system.K
-    a[n:2 * n, n:2 * n] = -minv @ system.C
-    a[n:2 * n, 2 * n:] = minv @ system.G
-    a[2 * n:, :n] = system.Bq
-    a[2 * n:, n:2 * n] = system.Bv
-    a[2 * n:, 2 * n:] = system.A
-    ev = np.linalg.eigvals(a)
+    ev = np.linalg.eigvals(state_matrix(system))
     i = int(np.argmax(ev.real))
     return float(ev[i].real), float(abs(ev[i].imag) / (2 * math.pi))
 

@@ -137,3 +137,23 @@ def friction_force(system: PeriodicSystem, qdot: Array, eps: Array) -> tuple[Arr
         dth = (1.0 - th**2) / e
         jac -= fr.magnitude * dth[:, None, None] * np.outer(s, s)[None, :, :]
     return force, jac
+
+
+def state_matrix(system: PeriodicSystem) -> Array:
+    """First-order form ``z' = A z`` of the unforced linear system, ``z = [q, q', x]``.
+
+    Friction is left out (it is not linear); used by the eigen-analysis of the coupled system
+    and the ring-downs of the virtual rig.
+    """
+    n, m = system.n, system.m
+    minv = np.linalg.inv(system.M)
+    a = np.zeros((2 * n + m, 2 * n + m))
+    a[:n, n:2 * n] = np.eye(n)
+    a[n:2 * n, :n] = -minv @ system.K
+    a[n:2 * n, n:2 * n] = -minv @ system.C
+    if m:
+        a[n:2 * n, 2 * n:] = minv @ system.G
+        a[2 * n:, :n] = system.Bq
+        a[2 * n:, n:2 * n] = system.Bv
+        a[2 * n:, 2 * n:] = system.A
+    return a
