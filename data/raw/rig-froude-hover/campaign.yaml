@@ -1,0 +1,42 @@
+# SYNTHETIC CAMPAIGN FROM THE VIRTUAL RIG -- records computed by smartrotor.rig (the coupled
+# model: FET periodic solution with hinge friction, hub loads by force summation, bench
+# ring-downs by matrix exponential) through the sensor model of smartrotor.records.synthetic.
+# NOT measurements: the model is the test. Regenerate with workflow/scripts/make_rig_campaign.py.
+name: rig-froude-hover
+synthetic: true
+generator: "smartrotor.rig via smartrotor.records.rigcampaign (seed 11)"
+description: >-
+  Virtual-rig campaign of the froude rotor on the hover stand: 11 response records and 3 bench ring-downs.
+facility: hover_stand
+rotor: froude
+sample_rate_hz: 1000.0
+min_revolutions: 5
+adc_range:
+  Hall: [-10, 10]
+  OncePerRev: [-10, 10]
+  Drive: [-10, 10]
+channels:
+  Hall: flap
+  OncePerRev: once_per_rev
+  Drive: drive
+  Bal1: balance_1
+  Bal2: balance_2
+  Bal3: balance_3
+calibration:
+  flap:
+    polynomial: [-20.0, 7.6, 0.08]
+    input_unit: V
+    unit: deg
+  drive:
+    gain: 100.0
+    input_unit: V
+    unit: V
+  balance:
+    inputs: [balance_1, balance_2, balance_3]
+    input_unit: mV
+    offsets: [1.5, -0.8, 0.4]
+    matrix:
+      - [2.0, 0.05, 0.0]
+      - [0.01, 0.25, 0.02]
+      - [0.0, 0.03, 0.2]
+    units: [N, N*m, N*m]
