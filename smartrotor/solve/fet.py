@@ -25,6 +25,7 @@ Coulomb law there is solved by Newton iterations with continuation on the regula
 from __future__ import annotations
 
 import dataclasses
+import math
 import warnings
 from collections import OrderedDict
 from dataclasses import dataclass
@@ -399,17 +400,27 @@ def _solve_friction_from(v_lin: Array, h: Array, magnitude: Array, eps_relative:
     """Newton iterations with continuation from ``phi`` at width ``eps`` (None: cold start).
 
     The continuation ends at ``eps_final`` if given, else at ``eps_relative`` times the peak
-    sliding rate of the solution.
+    sliding rate of the solution.  The width shrinks tenfold per stage; a stage that fails is
+    retried from the last converged solution with the step in ``log eps`` halved (down to
+    1/64 of a decade) before the continuation gives up.
     """
     peak = max(float(np.max(np.abs(v_lin))), 1e-300)
     floor = 1e-12 * peak
     iterations = 0
     eps = 0.3 * peak if eps is None else eps
+    last: tuple[Array, float] | None = None          # last converged (phi, eps)
     while True:
-        phi, converged, its, res = _newton_friction(v_lin, h, magnitude, phi, eps, tol, max_iter)
+        trial, converged, its, res = _newton_friction(v_lin, h, magnitude, phi, eps, tol,
+                                                      max_iter)
         iterations += its
         if not converged:
-            return phi, eps, False, iterations, res
+            if last is None or eps >= last[1] * 10 ** (-1 / 64):
+                return trial, eps, False, iterations, res
+            phi, eps_ok = last
+            eps = math.sqrt(eps * eps_ok)             # half the step in log eps
+            continue
+        phi = trial
+        last = (phi, eps)
         if eps_final is not None:
             if eps <= eps_final * (1 + 1e-9):
                 return phi, eps, True, iterations, res

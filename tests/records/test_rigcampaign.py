@@ -66,3 +66,18 @@ def test_bench_ringdown_damping_is_recovered(rig):
     row = rd["rd"]
     assert float(row["zeta_moving_block"]) == pytest.approx(0.2, rel=0.05)
     assert float(row["zeta_cross_check"]) == pytest.approx(0.2, rel=0.05)
+
+
+def test_identification_recovers_the_rig_parameters(rig, tmp_path):
+    # the rig's truth: mu_no_bearing = 0.05 (config/rotors/froude.yaml), bench zeta = 0.2
+    from smartrotor.identify import identify_campaign
+
+    raw = rig[0]
+    processed = raw.parent.parent / "processed"
+    rows = {r["parameter"]: r for r in identify_campaign(raw, processed)}
+    mu = rows["mu_no_bearing"]
+    assert mu["n"] == 2
+    assert mu["value"] == pytest.approx(0.05, rel=0.02)
+    assert mu["ci_low"] <= mu["value"] <= mu["ci_high"]   # two points: coverage not tested
+    zeta = rows["zeta"]
+    assert zeta["n"] == 1 and zeta["value"] == pytest.approx(0.2, rel=0.05)

@@ -5,11 +5,16 @@
 
 
 def _model_rotor_file(wildcards):
+    return campaign_rotor_file(wildcards.campaign)
+
+
+def campaign_rotor_file(campaign):
+    """Path of the rotor file a campaign's campaign.yaml names (bundled name or path)."""
     import yaml
 
     from smartrotor.config import BUNDLED, resolve_rotor_path
 
-    folder = Path(SIG_RAW) / wildcards.campaign
+    folder = Path(SIG_RAW) / campaign
     with open(folder / "campaign.yaml", encoding="utf8") as handle:
         spec = str((yaml.safe_load(handle) or {}).get("rotor", ""))
     if spec in BUNDLED:

@@ -5,6 +5,7 @@ rule report_index:
         rotors=expand(str(PROCESSED / "rotors" / "{rotor}.json"), rotor=config["rotors"]),
         campaigns=SIG_CAMPAIGN_TARGETS,
         predictions=MODEL_TARGETS,
+        identified=IDENTIFIED,
     output:
         REPORTS / "index.html",
     script:

@@ -1,5 +1,6 @@
 """Snakemake script: write reports/index.html."""
 
+import csv
 import json
 from pathlib import Path
 
@@ -9,4 +10,6 @@ smk = snakemake  # noqa: F821  (injected by Snakemake)
 tables = [json.load(open(path, encoding="utf-8")) for path in smk.input.rotors]
 folders = sorted({Path(p).parent for p in smk.input.campaigns})
 campaigns = [campaign_summary(folder) for folder in folders]
-write_index(smk.output[0], tables, campaigns)
+with open(smk.input.identified, newline="", encoding="utf-8") as handle:
+    identified = list(csv.DictReader(handle))
+write_index(smk.output[0], tables, campaigns, identified)
