@@ -31,7 +31,12 @@ def _environment() -> jinja2.Environment:
 
 
 def format_number(value: Any, digits: int = 4) -> str:
-    """Format a number with ``digits`` significant figures (strings and booleans unchanged)."""
+    """Format a number with ``digits`` significant figures (strings and booleans unchanged).
+
+    None (a missing value) gives an empty cell.
+    """
+    if value is None:
+        return ""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         return html.escape(str(value))
     if isinstance(value, int):
