@@ -11,30 +11,12 @@ atomically.
 from __future__ import annotations
 
 import datetime as _dt
-import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
 from smartrotor import __version__
-from smartrotor.fileio import atomic_write, atomic_write_text
-
-
-def _read(path: Path) -> list[dict[str, str]]:
-    import csv
-
-    if not path.exists():
-        return []
-    with open(path, newline="", encoding="utf8") as handle:
-        return list(csv.DictReader(handle))
-
-
-def _num(row: Mapping[str, Any], key: str) -> float | None:
-    try:
-        v = float(row.get(key, ""))
-    except (TypeError, ValueError):
-        return None
-    return v if math.isfinite(v) else None
+from smartrotor.fileio import atomic_write, atomic_write_text, csv_number, read_csv
 
 
 def correlation_rows(test_points: Sequence[Mapping[str, Any]],
@@ -46,16 +28,16 @@ def correlation_rows(test_points: Sequence[Mapping[str, Any]],
         p = pred.get(t.get("run_id"), {})
         row = {"run_id": t.get("run_id"), "series": t.get("series") or "",
                "status": t.get("status"), "flags": t.get("quality_flags") or "",
-               "rpm": _num(t, "measured_rpm") or _num(t, "rpm"),
-               "excitation_hz": _num(t, "excitation_hz"),
-               "voltage_rms": _num(t, "voltage_rms"),
-               "collective_deg": _num(t, "collective_deg"),
-               "flap_meas": _num(t, "flap_amplitude_deg"),
-               "phase_meas": _num(t, "flap_phase_deg"),
-               "thrust_meas": _num(t, "thrust_amplitude_N"),
-               "flap_pred": _num(p, "flap_amplitude_deg"),
-               "phase_pred": _num(p, "flap_phase_deg"),
-               "thrust_pred": _num(p, "thrust_amplitude_N"),
+               "rpm": csv_number(t, "measured_rpm") or csv_number(t, "rpm"),
+               "excitation_hz": csv_number(t, "excitation_hz"),
+               "voltage_rms": csv_number(t, "voltage_rms"),
+               "collective_deg": csv_number(t, "collective_deg"),
+               "flap_meas": csv_number(t, "flap_amplitude_deg"),
+               "phase_meas": csv_number(t, "flap_phase_deg"),
+               "thrust_meas": csv_number(t, "thrust_amplitude_N"),
+               "flap_pred": csv_number(p, "flap_amplitude_deg"),
+               "phase_pred": csv_number(p, "flap_phase_deg"),
+               "thrust_pred": csv_number(p, "thrust_amplitude_N"),
                "model_ok": p.get("converged") == "true" and p.get("stable") == "true",
                "model_error": p.get("error") or ("no prediction" if not p else "")}
         for key in ("flap", "thrust"):
@@ -125,7 +107,8 @@ def write_campaign_page(processed: str | Path, html_path: str | Path,
     folder = Path(processed)
     name = folder.name
     html_path = Path(html_path)
-    rows = correlation_rows(_read(folder / "test_points.csv"), _read(folder / "predictions.csv"))
+    rows = correlation_rows(read_csv(folder / "test_points.csv"),
+                            read_csv(folder / "predictions.csv"))
     series: dict[str, list[dict[str, Any]]] = {}
     for r in rows:
         if r["flap_meas"] is not None and r["flap_pred"] is not None:
@@ -139,7 +122,7 @@ def write_campaign_page(processed: str | Path, html_path: str | Path,
     page = _environment().get_template("campaign.html.j2").render(
         version=__version__,
         generated=_dt.datetime.now(_dt.UTC).strftime("%Y-%m-%d %H:%M UTC"),
-        name=name, rows=rows, figures=figures, ringdowns=_read(folder / "ringdowns.csv"),
+        name=name, rows=rows, figures=figures, ringdowns=read_csv(folder / "ringdowns.csv"),
         identified=[r for r in identified if r.get("campaign") == name],
         n_points=len(rows), n_compared=len(errors),
         median_error=sorted(errors)[len(errors) // 2] if errors else None,

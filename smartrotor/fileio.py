@@ -5,10 +5,13 @@ A reader (or a Snakemake job killed half-way) never sees a partially written out
 
 from __future__ import annotations
 
+import csv
+import math
 import os
 import tempfile
-from collections.abc import Callable
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 
 def atomic_write(path: str | os.PathLike[str], writer: Callable[[Path], None]) -> Path:
@@ -45,3 +48,50 @@ def _umask() -> int:
 def atomic_write_text(path: str | os.PathLike[str], text: str) -> Path:
     """Write ``text`` (UTF-8) to ``path`` atomically."""
     return atomic_write(path, lambda tmp: tmp.write_text(text, encoding="utf-8"))
+
+
+def csv_cell(value: Any) -> str:
+    """Text of one CSV cell: '' for None and non-finite floats, true/false, %.10g for floats."""
+    if value is None:
+        return ""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return "" if not math.isfinite(value) else f"{value:.10g}"
+    return str(value)
+
+
+def csv_number(row: Mapping[str, Any], key: str) -> float | None:
+    """``row[key]`` as a finite float, or None if missing, blank, not a number or not finite."""
+    value = row.get(key)
+    if value is None or (isinstance(value, str) and not value.strip()):
+        return None
+    try:
+        out = float(value)
+    except (TypeError, ValueError):
+        return None
+    return out if math.isfinite(out) else None
+
+
+def read_csv(path: str | os.PathLike[str]) -> list[dict[str, str]]:
+    """Rows of a CSV file with a header line (empty list if the file does not exist)."""
+    path = Path(path)
+    if not path.exists():
+        return []
+    with open(path, newline="", encoding="utf8") as handle:
+        return list(csv.DictReader(handle))
+
+
+def write_csv(path: str | os.PathLike[str], columns: Sequence[str],
+              rows: Iterable[Mapping[str, Any]]) -> Path:
+    """Write ``rows`` (mappings; missing keys give empty cells) under ``columns``, atomically."""
+    rows = list(rows)
+
+    def _w(tmp: Path) -> None:
+        with open(tmp, "w", newline="", encoding="utf8") as handle:
+            writer = csv.writer(handle, lineterminator="\n")
+            writer.writerow(columns)
+            for r in rows:
+                writer.writerow([csv_cell(r.get(c)) for c in columns])
+
+    return atomic_write(path, _w)

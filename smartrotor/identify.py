@@ -18,7 +18,6 @@ lower end clipped at 0, which the method column says).
 
 from __future__ import annotations
 
-import csv
 import math
 import warnings
 from collections.abc import Mapping, Sequence
@@ -30,18 +29,10 @@ from scipy import optimize, stats
 
 from smartrotor.config import Rotor
 from smartrotor.errors import InputError, SmartrotorError
-from smartrotor.fileio import atomic_write
+from smartrotor.fileio import csv_number, read_csv, write_csv
 from smartrotor.predictions import conditions
 
 COLUMNS = ["campaign", "parameter", "value", "ci_low", "ci_high", "method", "n"]
-
-
-def _float(row: Mapping[str, Any], key: str) -> float | None:
-    try:
-        value = float(row.get(key, ""))
-    except (TypeError, ValueError):
-        return None
-    return value if math.isfinite(value) else None
 
 
 def identify_zeta(rows: Sequence[Mapping[str, Any]], campaign: str = "") -> dict[str, Any] | None:
@@ -53,18 +44,18 @@ def identify_zeta(rows: Sequence[Mapping[str, Any]], campaign: str = "") -> dict
         A row of ``identified_parameters.csv`` (parameter ``zeta``).
     """
     ok = [r for r in rows if (r.get("status") or "ok") == "ok"
-          and _float(r, "zeta_moving_block") is not None]
+          and csv_number(r, "zeta_moving_block") is not None]
     if not ok:
         return None
-    z = np.array([_float(r, "zeta_moving_block") for r in ok])
-    cross = [_float(r, "zeta_cross_check") for r in ok]
+    z = np.array([csv_number(r, "zeta_moving_block") for r in ok])
+    cross = [csv_number(r, "zeta_cross_check") for r in ok]
     cross = [c for c in cross if c is not None]
     n = len(z)
     if n >= 2:
         half = stats.t.ppf(0.975, n - 1) * z.std(ddof=1) / math.sqrt(n)
         how = f"moving block, mean of {n} ring-downs, Student-t 95 %"
     else:
-        sd = _float(ok[0], "zeta_std_bootstrap") or 0.0
+        sd = csv_number(ok[0], "zeta_std_bootstrap") or 0.0
         half = 1.96 * sd
         how = "moving block, one ring-down, parametric bootstrap ±1.96σ"
     if cross:
@@ -131,7 +122,7 @@ def identify_mu(rotor: Rotor, rows: Sequence[Mapping[str, Any]], facility: str,
     """
     groups: dict[bool, list[tuple[dict[str, Any], float]]] = {}
     for r in rows:
-        amp = _float(r, "flap_amplitude_deg")
+        amp = csv_number(r, "flap_amplitude_deg")
         if (r.get("status") or "ok") != "ok" or amp is None or amp <= 0:
             continue
         try:
@@ -201,13 +192,6 @@ def _fit_mu(rotor: Rotor, points: list[tuple[dict[str, Any], float]], campaign: 
             "ci_high": mu + half, "method": method, "n": n}
 
 
-def _read(path: Path) -> list[dict[str, str]]:
-    if not path.exists():
-        return []
-    with open(path, newline="", encoding="utf8") as handle:
-        return list(csv.DictReader(handle))
-
-
 def identify_campaign(campaign_dir: str | Path, processed_dir: str | Path) -> list[dict[str, Any]]:
     """ζ and μ of one campaign (rows of ``identified_parameters.csv``).
 
@@ -223,10 +207,10 @@ def identify_campaign(campaign_dir: str | Path, processed_dir: str | Path) -> li
     camp = load_campaign(folder)
     processed = Path(processed_dir)
     out = []
-    zeta = identify_zeta(_read(processed / "ringdowns.csv"), camp.name)
+    zeta = identify_zeta(read_csv(processed / "ringdowns.csv"), camp.name)
     if zeta is not None:
         out.append(zeta)
-    points = _read(processed / "test_points.csv")
+    points = read_csv(processed / "test_points.csv")
     if points:
         rotor, _ = rotor_reference(folder, str(camp.data["rotor"]))
         out.extend(identify_mu(rotor, points, camp.data["facility"], camp.name))
@@ -235,20 +219,7 @@ def identify_campaign(campaign_dir: str | Path, processed_dir: str | Path) -> li
 
 def write_identified(rows: Sequence[Mapping[str, Any]], path: str | Path) -> Path:
     """Write ``identified_parameters.csv`` atomically."""
-
-    def cell(v: Any) -> str:
-        if isinstance(v, float):
-            return "" if not math.isfinite(v) else f"{v:.6g}"
-        return "" if v is None else str(v)
-
-    def _write(tmp: Path) -> None:
-        with open(tmp, "w", newline="", encoding="utf8") as handle:
-            w = csv.writer(handle, lineterminator="\n")
-            w.writerow(COLUMNS)
-            for r in rows:
-                w.writerow([cell(r.get(c)) for c in COLUMNS])
-
-    return atomic_write(path, _write)
+    return write_csv(path, COLUMNS, rows)
 
 
 def identify_all(campaigns: Sequence[tuple[str | Path, str | Path]],

@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import csv
 import hashlib
-import math
 import warnings
 from collections.abc import Mapping
 from pathlib import Path
@@ -27,7 +26,7 @@ from typing import Any
 from smartrotor import __version__
 from smartrotor.config import BUNDLED, Rotor, load_rotor, resolve_rotor_path
 from smartrotor.errors import ConfigError, InputError, SmartrotorError
-from smartrotor.fileio import atomic_write
+from smartrotor.fileio import csv_number, write_csv
 from smartrotor.model import predict
 
 ENVIRONMENT = {"hover_stand": "hover", "vacuum_chamber": "vacuum"}
@@ -53,17 +52,6 @@ _OUTPUTS = [
     "steady_thrust_per_blade_N", "converged", "stable", "time_elements", "friction_moment_Nm",
     "solver",
 ]
-
-
-def _number(row: Mapping[str, Any], key: str) -> float | None:
-    value = row.get(key)
-    if value is None or (isinstance(value, str) and not value.strip()):
-        return None
-    try:
-        out = float(value)
-    except (TypeError, ValueError):
-        return None
-    return out if math.isfinite(out) else None
 
 
 def _flag(row: Mapping[str, Any], key: str) -> bool | None:
@@ -97,18 +85,18 @@ def conditions(row: Mapping[str, Any], facility: str) -> dict[str, Any]:
     """
     if facility not in ENVIRONMENT:
         raise InputError(f"facility must be one of {', '.join(ENVIRONMENT)} (got {facility!r})")
-    rpm = _number(row, "measured_rpm")
+    rpm = csv_number(row, "measured_rpm")
     if rpm is None:
-        rpm = _number(row, "rpm")
-    hz = _number(row, "drive_frequency_hz")
+        rpm = csv_number(row, "rpm")
+    hz = csv_number(row, "drive_frequency_hz")
     if hz is None:
-        hz = _number(row, "excitation_hz")
-    voltage = _number(row, "voltage_rms")
+        hz = csv_number(row, "excitation_hz")
+    voltage = csv_number(row, "voltage_rms")
     for name, value in (("rpm", rpm), ("excitation_hz", hz), ("voltage_rms", voltage)):
         if value is None:
             raise InputError(f"{name} missing or not a number")
-    ac_bias = _number(row, "ac_bias")
-    collective = _number(row, "collective_deg")
+    ac_bias = csv_number(row, "ac_bias")
+    collective = csv_number(row, "collective_deg")
     out: dict[str, Any] = dict(rpm=rpm, excitation_hz=hz, voltage_rms=voltage,
                                ac_bias=1.0 if ac_bias is None else ac_bias,
                                collective_deg=0.0 if collective is None else collective,
@@ -171,16 +159,6 @@ def rotor_reference(campaign_dir: Path, spec: str) -> tuple[Rotor, dict[str, Any
                    "software_version": __version__}
 
 
-def _cell(value: Any) -> str:
-    if value is None:
-        return ""
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, float):
-        return "" if not math.isfinite(value) else f"{value:.10g}"
-    return str(value)
-
-
 def predict_campaign(campaign_dir: str | Path, test_points: str | Path,
                      out_csv: str | Path) -> int:
     """Write ``predictions.csv`` for a campaign (atomically); return the number of rows.
@@ -207,13 +185,5 @@ def predict_campaign(campaign_dir: str | Path, test_points: str | Path,
         raise InputError(f"{test_points}: cannot read ({exc.strerror})") from exc
     rows = [r for r in rows if (r.get("test") or "response") == "response"]
     result = predict_test_points(rotor, rows, campaign.data["facility"], provenance)
-
-    def _write(tmp: Path) -> None:
-        with open(tmp, "w", newline="", encoding="utf8") as handle:
-            writer = csv.writer(handle, lineterminator="\n")
-            writer.writerow(COLUMNS)
-            for r in result:
-                writer.writerow([_cell(r.get(c)) for c in COLUMNS])
-
-    atomic_write(out_csv, _write)
+    write_csv(out_csv, COLUMNS, result)
     return len(result)

@@ -7,7 +7,6 @@ JSON with ``status: failed`` and the message, so a workflow carries on with the 
 
 from __future__ import annotations
 
-import csv
 import json
 import math
 from pathlib import Path
@@ -17,6 +16,7 @@ import numpy as np
 
 from smartrotor import __version__
 from smartrotor.errors import ConfigError, RecordError, SmartrotorError
+from smartrotor.fileio import csv_cell, write_csv
 from smartrotor.records import quality as qc
 from smartrotor.records.calibration import calibrate
 from smartrotor.records.campaign import (
@@ -273,27 +273,6 @@ RINGDOWN_COLUMNS = list(RUNSHEET_COLUMNS) + [
 ]
 
 
-def _cell(value: Any) -> str:
-    if value is None:
-        return ""
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, float):
-        return "" if not math.isfinite(value) else f"{value:.10g}"
-    return str(value)
-
-
-def _write_csv(path: Path, columns: list[str], rows: list[dict[str, Any]]) -> None:
-    def _w(tmp: str) -> None:
-        with open(tmp, "w", newline="", encoding="utf8") as handle:
-            writer = csv.writer(handle, lineterminator="\n")
-            writer.writerow(columns)
-            for r in rows:
-                writer.writerow([_cell(r.get(c)) for c in columns])
-
-    atomic_write(path, _w)
-
-
 def aggregate_campaign(
     campaign_dir: str | Path, records_dir: str | Path, out_test_points: str | Path,
     out_ringdowns: str | Path,
@@ -341,7 +320,7 @@ def aggregate_campaign(
         (rd if row.get("test") == "ringdown" else tp).append(out)
     groups: dict[tuple, list[dict[str, Any]]] = {}
     for r in rd:
-        key = tuple(_cell(r.get(k)) for k in ("series", "rpm", "excitation_hz", "voltage_rms",
+        key = tuple(csv_cell(r.get(k)) for k in ("series", "rpm", "excitation_hz", "voltage_rms",
                                                "ac_bias", "collective_deg", "bearing"))
         groups.setdefault(key, []).append(r)
     for members in groups.values():
@@ -350,8 +329,8 @@ def aggregate_campaign(
         mean, std, n = zeta_scatter(np.asarray(ok, dtype=float))
         for m in members:
             m.update(zeta_group_mean=mean, zeta_group_std=std, n_group=n)
-    _write_csv(Path(out_test_points), TEST_POINT_COLUMNS, tp)
-    _write_csv(Path(out_ringdowns), RINGDOWN_COLUMNS, rd)
+    write_csv(Path(out_test_points), TEST_POINT_COLUMNS, tp)
+    write_csv(Path(out_ringdowns), RINGDOWN_COLUMNS, rd)
     return len(tp), len(rd)
 
 
