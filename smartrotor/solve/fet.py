@@ -258,6 +258,20 @@ def _cell_blocks(period: float, n_el: int, order: int, n_gauss: int):
     return tuple(out)
 
 
+def unit_cell_blocks(system: PeriodicSystem, order: int, n_gauss: int) -> tuple:
+    """Cell blocks (same, next, previous cell) of a unit-length element, per time matrix.
+
+    Returns ``(St, Dt, Mt)``, each a tuple of three ``order (n+m)`` square real matrices (the
+    Kronecker products of the unit element's cell blocks with the system blocks), which
+    :class:`CirculantSolver` scales by the element length; they depend on the system and the
+    basis only, so one set serves every period and number of elements.
+    """
+    cells = _cell_blocks(1.0, 1, order, n_gauss)          # one element of length 1
+    blocks = _system_blocks(system)
+    return tuple(tuple(np.kron(c[i], sysm) for i in range(3))
+                 for c, sysm in zip(cells, blocks, strict=True))
+
+
 class CirculantSolver:
     """Solve the FET equations ``J Y = b`` by the block-circulant structure of J.
 
@@ -269,7 +283,8 @@ class CirculantSolver:
     of a sparse LU of the periodic band.
     """
 
-    def __init__(self, system: PeriodicSystem, mesh: TimeMesh) -> None:
+    def __init__(self, system: PeriodicSystem, mesh: TimeMesh,
+                 unit_blocks: tuple | None = None) -> None:
         if mesh.n_elements < 3:
             raise InputError("the circulant solver needs at least 3 time elements")
         self.mesh = mesh
@@ -277,12 +292,14 @@ class CirculantSolver:
         p, ne = mesh.order, mesh.n_elements
         self.ne = ne
         self.block = p * self.nt
-        cells = _cell_blocks(mesh.period, ne, p, mesh.n_gauss)   # St, Dt, Mt: (t0, next, prev)
-        blocks = _system_blocks(system)                          # for St, Dt, Mt respectively
+        if unit_blocks is None:
+            unit_blocks = unit_cell_blocks(system, p, mesh.n_gauss)
+        # J(z) = J_same + J_next z + J_prev / z; the time matrices of an element of length h are
+        # those of a unit element times 1/h (St), 1 (Dt) and h (Mt)
+        h = mesh.h
+        same, nxt, prev = (u_s / h + u_d + h * u_m for u_s, u_d, u_m in zip(*unit_blocks,
+                                                                             strict=True))
         z = np.exp(2j * np.pi * np.arange(ne // 2 + 1) / ne)[:, None, None]
-        # J(z) = J_same + J_next z + J_prev / z with real cell blocks assembled once
-        same, nxt, prev = (sum(np.kron(c[i], sysm) for c, sysm in zip(cells, blocks, strict=True))
-                           for i in range(3))
         self.matrices = same[None] + nxt[None] * z + prev[None] / z
         self.inverse: Array | None = None
         self.solves = 0
@@ -716,8 +733,17 @@ def _operators(system: PeriodicSystem, mesh: TimeMesh, workspace: dict | None) -
     if store is not None and key in store:
         store.move_to_end(key)
         return store[key]
-    lu = CirculantSolver(system, mesh) if mesh.n_elements > 2 else spla.splu(
-        _linear_operator(system, mesh))
+    if mesh.n_elements > 2:
+        unit = None
+        if workspace is not None:
+            units = workspace.setdefault("unit_blocks", {})
+            unit = units.get((mesh.order, mesh.n_gauss))
+            if unit is None:
+                unit = units[(mesh.order, mesh.n_gauss)] = unit_cell_blocks(
+                    system, mesh.order, mesh.n_gauss)
+        lu = CirculantSolver(system, mesh, unit)
+    else:
+        lu = spla.splu(_linear_operator(system, mesh))
     ops = {"lu": lu}
     if store is not None:
         store[key] = ops
