@@ -235,3 +235,14 @@ def test_cached_prediction_equals_cold_prediction(mach):
     stiffer = mach.with_values(**{"bender.shim_thickness": 2 * mach.bender.shim_thickness})
     assert quiet(rotor=stiffer, **kw).flap_amplitude_deg != pytest.approx(
         warm1.flap_amplitude_deg, rel=1e-3)
+
+
+def test_friction_continuation_passes_a_fold(froude):
+    # regression: Froude 900 rpm, 2/rev, mu = 0.08 did not converge (the eps-continuation met a
+    # fold of the solution branch between two tenfold stages); failed stages are now retried
+    # with smaller steps. Reference: the solution is continuous in mu (0.07 and 0.09 bracket it)
+    amps = [quiet(rotor=froude, rpm=900, excitation_hz=30, mu=mu).flap_amplitude_deg
+            for mu in (0.07, 0.08, 0.09)]
+    p = quiet(rotor=froude, rpm=900, excitation_hz=30, mu=0.08)
+    assert p.converged and p.stable
+    assert amps[0] > amps[1] > amps[2]
