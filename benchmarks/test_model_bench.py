@@ -63,6 +63,14 @@ def test_sweep_100_points_with_friction(benchmark, mach):
     benchmark.pedantic(predict_sweep, args=(mach, points), rounds=3, iterations=1)
 
 
+def test_sweep_100_points_with_friction_2_jobs(benchmark, mach):
+    """The same sweep on two worker processes (``n_jobs=2``)."""
+    points = [dict(rpm=2000, harmonic=n, voltage_rms=v, collective_deg=6, ac_bias=3)
+              for n in range(1, 6) for v in range(10, 100, 5)][:100]
+    benchmark.pedantic(predict_sweep, args=(mach, points), kwargs=dict(n_jobs=2), rounds=3,
+                       iterations=1)
+
+
 def test_fet_vs_marching_same_system(benchmark, mach):
     """FET solve alone, to compare with the marching reference below (same system)."""
     model = assemble(mach, condition_from_args(mach, 2000, harmonic=4, collective_deg=6))

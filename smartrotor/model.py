@@ -13,10 +13,12 @@ drive the half peak-to-peak); phases are of that harmonic relative to the drive 
 from __future__ import annotations
 
 import math
+import multiprocessing
 import warnings
 import weakref
 from collections import OrderedDict
 from collections.abc import Iterable, Mapping
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
@@ -333,7 +335,7 @@ def _parameters(rot: Rotor, cond: Condition) -> dict[str, Any]:
 
 
 @single_threaded
-def predict_sweep(rotor: Rotor | str, points: Iterable[Mapping[str, Any]],
+def predict_sweep(rotor: Rotor | str, points: Iterable[Mapping[str, Any]], n_jobs: int = 1,
                   **common: Any) -> list[Prediction]:
     """Predict many test points, reusing the assembled matrices between them.
 
@@ -346,9 +348,40 @@ def predict_sweep(rotor: Rotor | str, points: Iterable[Mapping[str, Any]],
     rotor : Rotor or str
     points : iterable of mapping
         Keyword arguments of :func:`predict` per point (e.g. ``{"rpm": 900, "harmonic": 3}``).
+    n_jobs : int
+        Worker processes (default 1: in this process).  With more, the points are split into
+        contiguous chunks (neighbours share assembled models) solved in forked processes; the
+        results are those of the serial sweep (every prediction is independent of the cache).
     **common
         Keyword arguments shared by all points.
     """
     base = load_rotor(rotor)
+    pts = [{**common, **dict(p)} for p in points]
+    if not isinstance(n_jobs, int) or n_jobs < 1:
+        raise InputError(f"n_jobs must be a positive integer (got {n_jobs!r})")
+    n_jobs = min(n_jobs, len(pts) // 2) if len(pts) >= 4 else 1
+    if n_jobs > 1 and "fork" in multiprocessing.get_all_start_methods():
+        global _SWEEP_ROTOR
+        _SWEEP_ROTOR = base                       # inherited by the forked workers
+        bounds = np.linspace(0, len(pts), n_jobs + 1).round().astype(int)
+        chunks = [pts[a:b] for a, b in zip(bounds[:-1], bounds[1:], strict=True)]
+        try:
+            with ProcessPoolExecutor(n_jobs, mp_context=multiprocessing.get_context("fork")) as ex:
+                parts = list(ex.map(_sweep_chunk, chunks))
+        finally:
+            _SWEEP_ROTOR = None
+        return [p for part in parts for p in part]
+    return _sweep_points(base, pts)
+
+
+_SWEEP_ROTOR: Rotor | None = None
+
+
+def _sweep_points(rotor: Rotor, points: list[dict[str, Any]]) -> list[Prediction]:
     cache: dict = {}
-    return [predict(base, **{**common, **dict(p)}, cache=cache) for p in points]
+    return [predict(rotor, **p, cache=cache) for p in points]
+
+
+def _sweep_chunk(points: list[dict[str, Any]]) -> list[Prediction]:
+    assert _SWEEP_ROTOR is not None
+    return _sweep_points(_SWEEP_ROTOR, points)

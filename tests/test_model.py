@@ -174,6 +174,21 @@ def test_sweep_equals_single_predictions(mach):
             single.root_vertical_shear_amplitude_N, rel=1e-12)
 
 
+def test_parallel_sweep_equals_serial_sweep(mach):
+    # n_jobs > 1 splits the points over forked workers; the results are the serial ones
+    points = [dict(rpm=2000, excitation_hz=f, environment="vacuum", ac_bias=3)
+              for f in (10, 20, 30, 40, 50, 60)]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        serial = predict_sweep(mach, points)
+        parallel = predict_sweep(mach, points, n_jobs=2)
+    assert [p.excitation_hz for p in parallel] == [p.excitation_hz for p in serial]
+    for a, b in zip(serial, parallel, strict=True):
+        assert b.flap_amplitude_deg == pytest.approx(a.flap_amplitude_deg, rel=1e-10)
+    with pytest.raises(InputError, match="n_jobs"):
+        predict_sweep(mach, points, n_jobs=0)
+
+
 def test_steady_thrust_c3(froude):
     p = quiet(rotor=froude, rpm=900, harmonic=3, collective_deg=6)
     assert p.steady_thrust_per_blade_N == pytest.approx(26.68, rel=0.10)
