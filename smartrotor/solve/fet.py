@@ -162,8 +162,6 @@ class PeriodicSolution:
         Jacobian has an odd number of negative real eigenvalues (a Floquet multiplier > 1) and no
         stable branch was found (see :func:`_switch_branch`).  Always True without friction (the
         stability of the linear system is a separate eigen-analysis).
-    friction_times : ndarray, shape (k,)
-        Times of the friction unknowns (``order`` Gauss points per element) [s].
     friction_moment : ndarray, shape (n_friction, k)
         Coulomb moment of each friction term at those times (the Newton unknowns ``phi``).
     """
@@ -177,8 +175,13 @@ class PeriodicSolution:
     friction_eps: Array
     frictionless_amplitude: Array = dataclasses.field(default_factory=lambda: np.zeros(0))
     orbit_stable: bool = True
-    friction_times: Array = dataclasses.field(default_factory=lambda: np.zeros(0))
     friction_moment: Array = dataclasses.field(default_factory=lambda: np.zeros((0, 0)))
+
+    @property
+    def friction_times(self) -> Array:
+        """Times of the friction unknowns (``order`` Gauss points per element) [s]."""
+        m = self.mesh
+        return _gauss_times(TimeMesh(m.period, m.n_elements, m.order, m.order))
 
     def evaluate(self, t: Array, derivative: int = 0) -> tuple[Array, Array]:
         """Interpolate ``q`` (or its first derivative) and ``x`` at arbitrary times ``t``."""
@@ -711,7 +714,6 @@ def solve_fet(system: PeriodicSystem, n_elements: int = 8, order: int = 5,
     sel = np.array([np.asarray(fr.selector, dtype=float) for fr in system.friction])
     free = np.abs(sel @ _solution(mesh, y_lin, n, m, True, 0, 0.0).harmonic("q", 1))
     return dataclasses.replace(sol, frictionless_amplitude=free, orbit_stable=stable,
-                               friction_times=_gauss_times(fmesh),
                                friction_moment=phi.reshape(len(system.friction), -1))
 
 
@@ -773,16 +775,6 @@ def _gather_influence(h0: Array, n_terms: int, mesh: TimeMesh) -> Array:
     rows = kk[:, None] * ne * ng + np.mod(ee[:, None] - ee[None, :], ne) * ng + gg[:, None]
     cols = kk[None, :] * ng + gg[None, :]
     return h0[rows, cols]
-
-
-def _rate_influence(lu, p_op: sp.csc_matrix, d_op: sp.csr_matrix, n_terms: int,
-                    mesh: TimeMesh) -> Array:
-    """``H = D J^-1 P`` (see :func:`_gather_influence`; direct product without the circulant)."""
-    if not isinstance(lu, CirculantSolver):
-        return np.asarray(d_op @ lu.solve(p_op.toarray()))
-    cols = _element_columns(n_terms, mesh)
-    return _gather_influence(np.asarray(d_op @ lu.solve(p_op[:, cols].toarray())), n_terms,
-                             mesh)
 
 
 def _friction_response(resp0: Array, phi: Array, n_terms: int, mesh: TimeMesh) -> Array:

@@ -155,8 +155,9 @@ def test_rate_influence_by_time_shift_equals_direct_product():
     from smartrotor.solve.fet import (
         CirculantSolver,
         TimeMesh,
+        _element_columns,
         _friction_operators,
-        _rate_influence,
+        _gather_influence,
     )
 
     system, _, _ = random_linear_system(np.random.default_rng(5), n=3, m=2)
@@ -169,7 +170,9 @@ def test_rate_influence_by_time_shift_equals_direct_product():
         lu = CirculantSolver(system, mesh)
         p_op, d_op = _friction_operators(system, fmesh)
         direct = np.asarray(d_op @ lu.solve(p_op.toarray()))
-        shifted = _rate_influence(lu, p_op, d_op, 2, fmesh)
+        cols = _element_columns(2, fmesh)            # what solve_fet solves for
+        shifted = _gather_influence(np.asarray(d_op @ lu.solve(p_op[:, cols].toarray())), 2,
+                                    fmesh)
         assert np.max(np.abs(shifted - direct)) < 1e-12 * np.max(np.abs(direct))
 
 
