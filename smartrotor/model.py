@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 
 from smartrotor._blas import single_threaded
-from smartrotor.aero.hover import hover_aero, steady_hover
+from smartrotor.aero.hover import HoverTrim, hover_aero, steady_hover
 from smartrotor.config import Rotor, load_rotor
 from smartrotor.coupled import (
     Condition,
@@ -35,7 +35,7 @@ from smartrotor.coupled import (
     stability,
 )
 from smartrotor.errors import InputError
-from smartrotor.hubloads import load_rows
+from smartrotor.hubloads import LoadRows, load_rows
 from smartrotor.solve.fet import solve_periodic
 from smartrotor.solve.marching import solve_marching
 from smartrotor.structure.blade import interpolation
@@ -237,10 +237,26 @@ def predict(rotor: Rotor | str, rpm: float, excitation_hz: float | None = None,
     sub = cache.setdefault((id(base), mu, zeta, linkage_mil, mass_balanced), {})
     model = assemble_cached(rot, cond, sub)
     sol = solve_model(model, solver)
-    return _prediction(model, sol, solver, cache)
+    return _prediction(model, sol, solver)
 
 
-def _prediction(model: CoupledModel, sol, solver: str, cache: dict | None = None) -> Prediction:
+def hover_trim_and_rows(model: CoupledModel) -> tuple[HoverTrim | None, LoadRows]:
+    """Steady hover trim (None at 0 rpm or in still air) and the hub-load rows of a model.
+
+    Both depend on the blade, collective and atmosphere only, so they are kept in the model's
+    workspace and shared by every drive of the same assembled model.
+    """
+    if "trim_rows" not in model.workspace:
+        cond = model.condition
+        trim = None
+        if cond.omega > 0 and model.atmosphere.density > 0:
+            trim = steady_hover(model.blade, hover_aero(model.rotor), cond.collective,
+                                model.atmosphere)
+        model.workspace["trim_rows"] = (trim, load_rows(model, trim))
+    return model.workspace["trim_rows"]
+
+
+def _prediction(model: CoupledModel, sol, solver: str) -> Prediction:
     rot, cond = model.rotor, model.condition
     omega_exc = 2 * math.pi * cond.excitation_hz
     q1 = sol.harmonic("q", 1)
@@ -248,22 +264,9 @@ def _prediction(model: CoupledModel, sol, solver: str, cache: dict | None = None
     delta1 = model.delta_row @ q1
     drive_ref = -1j  # S = A sin(wt) = Re(-i A e^{iwt})
 
-    trim = None
-    thrust = 0.0
-    trim_ok = True
-    key = ("trim", id(model.blade), cond.collective)
-    if cond.omega > 0 and model.atmosphere.density > 0:
-        trim = cache.get(key) if cache is not None else None
-        if trim is None:
-            trim = steady_hover(model.blade, hover_aero(rot), cond.collective, model.atmosphere)
-        thrust = trim.thrust_per_blade
-        trim_ok = trim.converged
-    rows = cache.get(("rows", key)) if cache is not None else None
-    if rows is None:
-        rows = load_rows(model, trim)
-    if cache is not None:
-        cache[key] = trim
-        cache[("rows", key)] = rows
+    trim, rows = hover_trim_and_rows(model)
+    thrust = trim.thrust_per_blade if trim is not None else 0.0
+    trim_ok = trim.converged if trim is not None else True
     loads = rows.harmonic(q1, x1, omega_exc)
     tip = interpolation(model.blade, rot.rotor.radius).phi @ model.blade_shapes
     twist1 = tip @ q1[model.n_actuator:]

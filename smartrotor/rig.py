@@ -14,6 +14,7 @@ measurement side end to end against a known truth; they are not measurements.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import warnings
 from dataclasses import dataclass
@@ -22,12 +23,10 @@ import numpy as np
 import scipy.linalg as sla
 from numpy.typing import NDArray
 
-from smartrotor.aero.hover import hover_aero, steady_hover
 from smartrotor.config import Rotor, load_rotor
-from smartrotor.coupled import CoupledModel, assemble
+from smartrotor.coupled import CoupledModel, assemble, with_drive
 from smartrotor.errors import InputError
-from smartrotor.hubloads import load_rows
-from smartrotor.model import condition_from_args, solve_model
+from smartrotor.model import condition_from_args, hover_trim_and_rows, solve_model
 from smartrotor.solve.system import state_matrix
 from smartrotor.structure import drive
 
@@ -107,12 +106,8 @@ def response_signals(rotor: Rotor | str, t: Array, rpm: float, excitation_hz: fl
     flap = np.degrees(q_t @ model.delta_row)
 
     cond, rot = model.condition, model.rotor
-    trim = None
-    thrust0 = 0.0
-    if cond.omega > 0 and model.atmosphere.density > 0:
-        trim = steady_hover(model.blade, hover_aero(rot), cond.collective, model.atmosphere)
-        thrust0 = trim.thrust_per_blade
-    rows = load_rows(model, trim)
+    trim, rows = hover_trim_and_rows(model)
+    thrust0 = trim.thrust_per_blade if trim is not None else 0.0
     omega = 2 * math.pi / model.system.period
     loads = np.zeros((3, t.size))
     for k in range(1, harmonics + 1):
@@ -189,8 +184,7 @@ def ringdown_signals(rotor: Rotor | str, t: Array, voltage_rms: float, t_cut: fl
         raise InputError("the coupled system is unstable: no ring-down")
     f_d = abs(lam.imag) / (2 * math.pi)
     zeta = -lam.real / abs(lam)
-    model = _model(rot, rpm=rpm, excitation_hz=f_d, voltage_rms=voltage_rms,
-                   environment=environment, coupling=coupling)
+    model = with_drive(probe, dataclasses.replace(probe.condition, excitation_hz=f_d))
     sol = solve_model(model, "fet")
     # cut at a positive flap peak near t_cut (the forced response is sinusoidal at f_d)
     fine = np.linspace(0.0, model.system.period, 2001)
