@@ -200,7 +200,7 @@ def identify_campaign(campaign_dir: str | Path, processed_dir: str | Path) -> li
     ConfigError
         If ``campaign.yaml`` or its rotor is invalid.
     """
-    from smartrotor.predictions import rotor_reference
+    from smartrotor.config import load_rotor
     from smartrotor.records.campaign import load_campaign
 
     folder = Path(campaign_dir)
@@ -212,7 +212,7 @@ def identify_campaign(campaign_dir: str | Path, processed_dir: str | Path) -> li
         out.append(zeta)
     points = read_csv(processed / "test_points.csv")
     if points:
-        rotor, _ = rotor_reference(folder, str(camp.data["rotor"]))
+        rotor = load_rotor(camp.rotor_path)
         out.extend(identify_mu(rotor, points, camp.data["facility"], camp.name))
     return out
 

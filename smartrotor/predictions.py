@@ -24,10 +24,11 @@ from pathlib import Path
 from typing import Any
 
 from smartrotor import __version__
-from smartrotor.config import BUNDLED, Rotor, load_rotor, resolve_rotor_path
+from smartrotor.config import Rotor, load_rotor
 from smartrotor.errors import ConfigError, InputError, SmartrotorError
 from smartrotor.fileio import csv_number, write_csv
 from smartrotor.model import predict
+from smartrotor.records.campaign import CampaignConfig, load_campaign
 
 ENVIRONMENT = {"hover_stand": "hover", "vacuum_chamber": "vacuum"}
 
@@ -145,18 +146,13 @@ def predict_test_points(rotor: Rotor, rows: list[Mapping[str, Any]], facility: s
     return out
 
 
-def rotor_reference(campaign_dir: Path, spec: str) -> tuple[Rotor, dict[str, Any]]:
-    """Load a campaign's rotor (bundled name, or a YAML path relative to the campaign folder)."""
-    if spec in BUNDLED:
-        path = resolve_rotor_path(spec)
-    else:
-        path = Path(spec)
-        if not path.is_absolute() and (campaign_dir / path).exists():
-            path = campaign_dir / path
+def rotor_reference(campaign: CampaignConfig) -> tuple[Rotor, dict[str, Any]]:
+    """Load a campaign's rotor and the provenance columns naming it (file, SHA-256, version)."""
+    path = campaign.rotor_path
     rotor = load_rotor(path)
-    digest = hashlib.sha256(Path(path).read_bytes()).hexdigest()
-    return rotor, {"rotor": rotor.name, "rotor_file": str(spec), "rotor_sha256": digest,
-                   "software_version": __version__}
+    digest = hashlib.sha256(path.read_bytes()).hexdigest()
+    return rotor, {"rotor": rotor.name, "rotor_file": str(campaign.data["rotor"]),
+                   "rotor_sha256": digest, "software_version": __version__}
 
 
 def predict_campaign(campaign_dir: str | Path, test_points: str | Path,
@@ -170,12 +166,10 @@ def predict_campaign(campaign_dir: str | Path, test_points: str | Path,
     InputError
         If ``test_points.csv`` cannot be read.
     """
-    from smartrotor.records.campaign import load_campaign
-
     folder = Path(campaign_dir)
     campaign = load_campaign(folder)
     try:
-        rotor, provenance = rotor_reference(folder, str(campaign.data["rotor"]))
+        rotor, provenance = rotor_reference(campaign)
     except ConfigError as exc:
         raise ConfigError(f"{folder / 'campaign.yaml'}: key 'rotor': {exc}") from exc
     try:

@@ -79,6 +79,22 @@ class CampaignConfig:
         return dict(self.data.get("calibration", {}))
 
     @property
+    def rotor_path(self) -> Path:
+        """File of the rotor the campaign names.
+
+        A bundled configuration (``froude``, ``mach``) or a YAML path, relative to the campaign
+        folder if it exists there.
+        """
+        from smartrotor.config import BUNDLED, resolve_rotor_path
+
+        spec = str(self.data["rotor"])
+        if spec in BUNDLED:
+            return resolve_rotor_path(spec)
+        path = Path(spec)
+        return path if path.is_absolute() or not (self.folder / path).exists() \
+            else self.folder / path
+
+    @property
     def synthetic(self) -> bool:
         """True if the campaign's records were generated rather than measured."""
         return bool(self.data.get("synthetic", False))

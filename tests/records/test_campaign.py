@@ -78,3 +78,14 @@ def test_list_campaigns_and_targets(campaign, tmp_path):
     assert cp.list_campaigns(raw) == ["camp"]
     assert cp.campaign_targets(raw, "out") == ["out/camp/test_points.csv",
                                                "out/camp/ringdowns.csv"]
+
+
+def test_rotor_path_resolves_bundled_names_and_campaign_relative_files(campaign):
+    from smartrotor.config import resolve_rotor_path
+
+    cfg = cp.load_campaign(campaign)
+    assert cfg.rotor_path == resolve_rotor_path(cfg.data["rotor"])
+    (campaign / "my_rotor.yaml").write_text(resolve_rotor_path("froude").read_text())
+    path = campaign / "campaign.yaml"
+    path.write_text(path.read_text().replace(f"rotor: {cfg.data['rotor']}", "rotor: my_rotor.yaml"))
+    assert cp.load_campaign(campaign).rotor_path == campaign / "my_rotor.yaml"

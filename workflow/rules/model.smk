@@ -10,17 +10,9 @@ def _model_rotor_file(wildcards):
 
 def campaign_rotor_file(campaign):
     """Path of the rotor file a campaign's campaign.yaml names (bundled name or path)."""
-    import yaml
+    from smartrotor.records.campaign import load_campaign
 
-    from smartrotor.config import BUNDLED, resolve_rotor_path
-
-    folder = Path(SIG_RAW) / campaign
-    with open(folder / "campaign.yaml", encoding="utf8") as handle:
-        spec = str((yaml.safe_load(handle) or {}).get("rotor", ""))
-    if spec in BUNDLED:
-        return str(resolve_rotor_path(spec))
-    path = Path(spec)
-    return str(path if path.is_absolute() or not (folder / path).exists() else folder / path)
+    return str(load_campaign(Path(SIG_RAW) / campaign).rotor_path)
 
 
 MODEL_TARGETS = [f"{SIG_PROCESSED}/{c}/predictions.csv" for c in SIG_CAMPAIGNS]
