@@ -18,6 +18,7 @@ lower end clipped at 0, which the method column says).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import warnings
 from collections.abc import Mapping, Sequence
@@ -27,10 +28,14 @@ from typing import Any
 import numpy as np
 from scipy import optimize, stats
 
-from smartrotor.config import Rotor
+from smartrotor.config import Rotor, load_rotor
+from smartrotor.coupled import assemble, effective_rotor
 from smartrotor.errors import InputError, SmartrotorError
 from smartrotor.fileio import csv_number, read_csv, write_csv
+from smartrotor.model import condition_from_args
 from smartrotor.predictions import conditions
+from smartrotor.records.campaign import load_campaign
+from smartrotor.solve.fet import solve_periodic
 
 COLUMNS = ["campaign", "parameter", "value", "ci_low", "ci_high", "method", "n"]
 
@@ -75,18 +80,11 @@ class _FlapModel:
     """
 
     def __init__(self, rotor: Rotor, kw: Mapping[str, Any]) -> None:
-        from smartrotor.coupled import assemble, effective_rotor
-        from smartrotor.model import condition_from_args
-
         unit = effective_rotor(rotor, mu=1.0)
         self.model = assemble(unit, condition_from_args(unit, **kw))
         self.analysis = unit.analysis
 
     def amplitude_deg(self, mu: float) -> float:
-        import dataclasses
-
-        from smartrotor.solve.fet import solve_periodic
-
         system = self.model.system
         system = dataclasses.replace(system, friction=tuple(
             dataclasses.replace(fr, magnitude=mu * fr.magnitude) for fr in system.friction))
@@ -200,9 +198,6 @@ def identify_campaign(campaign_dir: str | Path, processed_dir: str | Path) -> li
     ConfigError
         If ``campaign.yaml`` or its rotor is invalid.
     """
-    from smartrotor.config import load_rotor
-    from smartrotor.records.campaign import load_campaign
-
     folder = Path(campaign_dir)
     camp = load_campaign(folder)
     processed = Path(processed_dir)

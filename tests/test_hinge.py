@@ -14,15 +14,9 @@ import pytest
 import scipy.integrate
 
 from smartrotor import hinge
-from smartrotor.config import load_rotor
 from smartrotor.errors import InputError
 
 IN = 0.0254
-
-
-@pytest.fixture(scope="module")
-def mach():
-    return load_rotor("mach")
 
 
 @pytest.mark.parametrize("r1, r2", [(0.5e-3, 1.5e-3), (1e-3, 3e-3), (0.0, 2e-3)])

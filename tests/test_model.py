@@ -21,16 +21,6 @@ from smartrotor.solve.fet import solve_periodic
 from smartrotor.solve.marching import solve_marching
 
 
-@pytest.fixture(scope="module")
-def froude():
-    return load_rotor("froude")
-
-
-@pytest.fixture(scope="module")
-def mach():
-    return load_rotor("mach")
-
-
 def quiet(**kwargs):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)

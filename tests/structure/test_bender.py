@@ -19,7 +19,7 @@ import scipy.linalg
 import scipy.optimize
 import yaml
 
-from smartrotor.config import load_rotor, rotor_directory, rotor_from_mapping
+from smartrotor.config import rotor_directory, rotor_from_mapping
 from smartrotor.errors import ConfigError, InputError
 from smartrotor.structure import bender as bm
 
@@ -48,16 +48,6 @@ def closed_form_uniform(rotor):
             m_per_volt[side] += pzt.youngs_modulus * lam * w * (zt**2 - zb**2) / 2
     # actuation moment per volt of S1 (top) and of S2 (bottom): w'' = M_a / EI
     return ei, -m_per_volt["top"], -m_per_volt["bottom"]
-
-
-@pytest.fixture(scope="module")
-def froude():
-    return load_rotor("froude")
-
-
-@pytest.fixture(scope="module")
-def mach():
-    return load_rotor("mach")
 
 
 def test_uniform_laminate_matches_closed_form(froude):
