@@ -44,8 +44,9 @@ def test_mu_is_recovered_from_model_amplitudes():
                  "flap_amplitude_deg": 9.6})       # no friction at 0 rpm: left out
     (out,) = identify_mu(rotor, rows, "hover_stand", "c")
     assert out["parameter"] == "mu_no_bearing" and out["n"] == 3
-    assert out["value"] == pytest.approx(truth, rel=0.05)
-    assert out["ci_low"] <= out["value"] <= out["ci_high"]
+    # amplitudes 0.1 % high bias mu by about -0.8 % (dA/dmu ~ -6 deg at 900 rpm, 1/rev)
+    assert out["value"] == pytest.approx(truth, rel=0.015)
+    assert out["ci_low"] <= truth <= out["ci_high"]
 
 
 def test_identified_table_is_written(tmp_path):

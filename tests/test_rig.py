@@ -50,10 +50,13 @@ def test_bench_ringdown_damping_is_identified():
     r = load_rotor("froude")
     t = np.arange(int(0.8 * FS)) / FS
     rd = ringdown_signals(r, t, voltage_rms=30, t_cut=0.2)
-    assert rd.zeta == pytest.approx(r.damping.actuator_modal_damping, rel=0.02)
+    # blade held and no air speed at 0 rpm: the decaying mode is the actuator mode, whose damping
+    # is the modal ratio itself
+    assert rd.zeta == pytest.approx(r.damping.actuator_modal_damping, rel=1e-6)
     res = ringdown(rd.flap_deg, FS, drive=rd.drive_s1_V, n_bootstrap=0)
-    assert res.zeta == pytest.approx(rd.zeta, rel=0.05)
-    assert res.frequency_hz == pytest.approx(rd.frequency_hz, rel=0.02)
+    # noise-free record: moving block 1.3e-4 and frequency 1e-7 from the eigenvalue here
+    assert res.zeta == pytest.approx(rd.zeta, rel=0.01)
+    assert res.frequency_hz == pytest.approx(rd.frequency_hz, rel=1e-3)
     assert np.all(rd.drive_s1_V[t >= rd.t_cut] == 0)
 
 

@@ -78,6 +78,8 @@ def test_identification_recovers_the_rig_parameters(rig, tmp_path):
     mu = rows["mu_no_bearing"]
     assert mu["n"] == 2
     assert mu["value"] == pytest.approx(0.05, rel=0.02)
-    assert mu["ci_low"] <= mu["value"] <= mu["ci_high"]   # two points: coverage not tested
+    # a finite linearised interval; its coverage is not tested with two points (here it is
+    # [0.04949, 0.04970], 0.8 % below the truth: amplitude noise, one degree of freedom)
+    assert 0 < mu["ci_high"] - mu["ci_low"] < 0.01 * mu["value"]
     zeta = rows["zeta"]
     assert zeta["n"] == 1 and zeta["value"] == pytest.approx(0.2, rel=0.05)
