@@ -15,7 +15,7 @@ import numpy as np
 
 from smartrotor.errors import RecordError
 from smartrotor.records._units import convert
-from smartrotor.records.record import Record, sha256_of
+from smartrotor.records.record import Record
 
 _HEADER = re.compile(r"^\s*(?P<name>.*?)\s*(?:[\[(](?P<unit>[^\])]*)[\])])?\s*$")
 _TIME_NAMES = {"time", "t"}
@@ -69,15 +69,5 @@ def read_csv(path: str | Path) -> Record:
     irregularity = float(np.max(np.abs(steps - step)) / step)
     channels = {n: data[:, i] for i, n in enumerate(names) if i != tcol}
     units = {n: u for i, (n, u) in enumerate(parsed) if i != tcol}
-    rate = 1.0 / step
-    return Record(
-        channels=channels,
-        sample_rate_hz=rate,
-        units=units,
-        source=str(path),
-        sha256=sha256_of(path),
-        format="csv",
-        t0_s=float(t[0]),
-        channel_rates_hz={n: rate for n in channels},
-        time_irregularity=irregularity,
-    )
+    return Record.from_file(path, "csv", channels, units, {n: 1.0 / step for n in channels},
+                            t0_s=float(t[0]), time_irregularity=irregularity)

@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from smartrotor.errors import RecordError
-from smartrotor.records.record import Record, sha256_of
+from smartrotor.records.record import Record
 
 
 def read_lvm(path: str | Path) -> Record:
@@ -53,17 +53,5 @@ def read_lvm(path: str | Path) -> Record:
     rates = {name: 1.0 / float(d) for name, d in zip(names, deltas, strict=False)}
     units = {name: (unit_labels[i].strip() if i < len(unit_labels) else "")
              for i, name in enumerate(names)}
-    rate = float(np.median(list(rates.values())))
-    for name in names:
-        rates.setdefault(name, rate)
     t0 = float(x0[0]) if x0 and np.isfinite(x0[0]) else 0.0
-    return Record(
-        channels=channels,
-        sample_rate_hz=rate,
-        units=units,
-        source=str(path),
-        sha256=sha256_of(path),
-        format="lvm",
-        t0_s=t0,
-        channel_rates_hz=rates,
-    )
+    return Record.from_file(path, "lvm", channels, units, rates, t0_s=t0)

@@ -58,6 +58,21 @@ class Record:
     channel_rates_hz: dict[str, float] = field(default_factory=dict)
     time_irregularity: float = 0.0
 
+    @classmethod
+    def from_file(cls, path: str | Path, fmt: str, channels: dict[str, np.ndarray],
+                  units: dict[str, str], rates: dict[str, float], t0_s: float = 0.0,
+                  time_irregularity: float = 0.0) -> Record:
+        """Build a record read from ``path``, with its provenance (path, SHA-256).
+
+        The record's rate is the median of the channel rates the file states; channels that
+        state none get it.
+        """
+        rate = float(np.median(list(rates.values())))
+        rates = {name: rates.get(name, rate) for name in channels}
+        return cls(channels=channels, sample_rate_hz=rate, units=units, source=str(path),
+                   sha256=sha256_of(path), format=fmt, t0_s=t0_s, channel_rates_hz=rates,
+                   time_irregularity=time_irregularity)
+
     @property
     def names(self) -> list[str]:
         """Channel names as in the file."""

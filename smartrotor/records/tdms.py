@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from smartrotor.errors import RecordError
-from smartrotor.records.record import Record, sha256_of
+from smartrotor.records.record import Record
 
 
 def read_tdms(path: str | Path) -> Record:
@@ -45,16 +45,4 @@ def read_tdms(path: str | Path) -> Record:
         raise RecordError(f"{path}: TDMS file has no channels")
     if not rates:
         raise RecordError(f"{path}: no channel states wf_increment; sample rate unknown")
-    rate = float(np.median(list(rates.values())))
-    for key in channels:
-        rates.setdefault(key, rate)
-    return Record(
-        channels=channels,
-        sample_rate_hz=rate,
-        units=units,
-        source=str(path),
-        sha256=sha256_of(path),
-        format="tdms",
-        t0_s=t0,
-        channel_rates_hz=rates,
-    )
+    return Record.from_file(path, "tdms", channels, units, rates, t0_s=t0)
