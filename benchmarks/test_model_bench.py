@@ -80,10 +80,16 @@ def test_predict_linear_0rpm(benchmark, mach):
     benchmark(predict, mach, rpm=0, excitation_hz=10, ac_bias=3)
 
 
+def _friction_sweep_points() -> list[dict]:
+    """The 100 points of the friction sweep: 1-5/rev x 20 voltages 10-95 V rms, hover, 6 deg."""
+    volts = [10 + 85 * i / 19 for i in range(20)]
+    return [dict(rpm=2000, harmonic=n, voltage_rms=v, collective_deg=6, ac_bias=3)
+            for n in range(1, 6) for v in volts]
+
+
 def test_sweep_100_points_with_friction(benchmark, mach):
     """100 points with the thrust-bearing friction: 1-5/rev at 20 voltages, hover, 6 deg."""
-    points = [dict(rpm=2000, harmonic=n, voltage_rms=v, collective_deg=6, ac_bias=3)
-              for n in range(1, 6) for v in range(10, 100, 5)][:100]
+    points = _friction_sweep_points()
     benchmark.pedantic(predict_sweep, args=(mach, points), rounds=3, iterations=1)
 
 
@@ -131,8 +137,7 @@ def test_sweep_100_points(benchmark, mach):
 
 def test_sweep_100_points_with_friction_2_jobs(benchmark, mach):
     """The friction sweep on two worker processes (``n_jobs=2``)."""
-    points = [dict(rpm=2000, harmonic=n, voltage_rms=v, collective_deg=6, ac_bias=3)
-              for n in range(1, 6) for v in range(10, 100, 5)][:100]
+    points = _friction_sweep_points()
     benchmark.pedantic(predict_sweep, args=(mach, points), kwargs=dict(n_jobs=2), rounds=3,
                        iterations=1)
 
