@@ -97,7 +97,7 @@ def _check_row(folder: Path, cfg: CampaignConfig, line: int, row: dict) -> list[
     out: list[Problem] = []
     for note in record.notes:
         code, _, message = note.partition(": ")
-        if code == "truncated_last_line":
+        if code in qc.NOTE_WARNINGS:
             out.append(Problem(file, line, None, message, fatal=False))
     required = {"flap"}
     if row.get("test") == "response" and float(row.get("rpm") or 0) > 0:
@@ -113,8 +113,14 @@ def _check_row(folder: Path, cfg: CampaignConfig, line: int, row: dict) -> list[
         if canonical not in wanted:
             continue
         if not record.has(key):
-            out.append(Problem(file, line, key, f"mapped channel {key!r} ({canonical}) not in "
-                               "the record", fatal=canonical in required))
+            why = "not in the record"
+            try:
+                record.resolve(key)
+            except RecordError as exc:  # listed, but not readable: say why
+                if "cannot be read" in str(exc) or "holds text" in str(exc):
+                    why = _strip(str(exc), file)
+            out.append(Problem(file, line, key, f"mapped channel {key!r} ({canonical}) {why}",
+                               fatal=canonical in required))
         else:
             labels[canonical] = record.resolve(key)
     if not labels:

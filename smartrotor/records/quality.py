@@ -37,6 +37,8 @@ voltage_mismatch            no**   drive amplitude vs ``voltage_rms`` (and ``ac_
                                    (**excluded from identification)
 truncated_last_line         no     a text record did not end with an end of line: its last row,
                                    cut, is dropped
+truncated_file              no     a TDMS file whose last segment was cut (npTDMS reads the
+                                   samples present; a shorter channel is ``length_mismatch``)
 ==========================  =====  =================================================================
 """
 
@@ -63,6 +65,9 @@ TIME_IRREGULARITY_FATAL = 0.05
 VOLTAGE_TOLERANCE = 0.05
 CLIP_FRACTION = 0.002
 DEFAULT_MIN_REVOLUTIONS = 5
+
+#: reader notes (``code: message``) that the outputs carry as warnings
+NOTE_WARNINGS = frozenset({"truncated_last_line", "truncated_file"})
 
 #: warning codes that keep a record out of the identification (status stays ok)
 EXCLUDE_FROM_IDENTIFICATION = frozenset({"clipping", "voltage_mismatch"})
@@ -207,11 +212,11 @@ def check_calibration(cal: Mapping[str, Any] | None, channel: str, lo: float,
 
 
 def check_notes(notes: Sequence[str]) -> list[Flag]:
-    """Reader notes that the outputs must carry (``truncated_last_line``)."""
+    """Reader notes that the outputs must carry (:data:`NOTE_WARNINGS`: a cut file)."""
     flags = []
     for note in notes:
         code, _, message = note.partition(": ")
-        if code == "truncated_last_line":
+        if code in NOTE_WARNINGS:
             flags.append(Flag(code, "*", message))
     return flags
 

@@ -59,6 +59,9 @@ class ChannelInfo:
         or ``text`` (not numeric: not in :attr:`Record.channels`).
     start_time : str
         Absolute time of the first sample where the file gives one (ISO 8601), else ''.
+    unsupported : str
+        Non-empty for a channel that is listed but cannot be read (not in
+        :attr:`Record.channels`): why (complex samples, a scaling npTDMS cannot apply ...).
     """
 
     key: str
@@ -74,6 +77,7 @@ class ChannelInfo:
     time_unit_assumed: bool = False
     kind: str = "signal"
     start_time: str = ""
+    unsupported: str = ""
 
 
 def _common(values: Iterable[float], rel: float) -> float:
@@ -195,14 +199,18 @@ class Record:
         """
         if name in self.channels:
             return name
-        if name in self.info and self.info[name].kind == "text":
-            raise RecordError(f"{self.source}: channel {name!r} holds text, not samples")
+        if name in self.info:
+            self._refuse(name)
         matches = [key for key, inf in self.info.items()
                    if inf.name == name and key in self.channels]
         if not matches:
             matches = [key for key in self.channels if key.rsplit("/", 1)[-1] == name]
         if len(matches) == 1:
             return matches[0]
+        unread = [key for key, inf in self.info.items()
+                  if inf.name == name and key not in self.channels]
+        if not matches and len(unread) == 1:
+            self._refuse(unread[0])
         if not matches:
             raise RecordError(
                 f"{self.source}: channel {name!r} not found (channels: {', '.join(self.names)})"
@@ -211,6 +219,13 @@ class Record:
             f"{self.source}: channel name {name!r} is ambiguous ({', '.join(matches)}); "
             "give it as group/channel"
         )
+
+    def _refuse(self, key: str) -> None:
+        """Raise the error of a channel that is listed but holds no readable samples."""
+        inf = self.info[key]
+        if inf.unsupported:
+            raise RecordError(f"{self.source}: channel {key!r} cannot be read: {inf.unsupported}")
+        raise RecordError(f"{self.source}: channel {key!r} holds text, not samples")
 
     def has(self, name: str) -> bool:
         """Tell whether :meth:`resolve` finds exactly one channel for ``name``."""
@@ -261,8 +276,9 @@ class Record:
             if inf.kind == "empty" or len(self.channels[k]) == 0:
                 raise RecordError(f"{self.source}: channel {k!r} is empty (no samples)")
             if not (math.isfinite(inf.rate_hz) and inf.rate_hz > 0):
+                why = f": {inf.rate_conflict}" if inf.rate_conflict else ""
                 raise RecordError(f"{self.source}: channel {k!r} states no sample rate "
-                                  "(TDMS wf_increment, LVM Delta_X or a time column)")
+                                  f"(TDMS wf_increment, LVM Delta_X or a time column){why}")
         channels = {k: _declared(self.channels[k], infos[k].n_samples) for k in keys}
         rates = {k: infos[k].rate_hz for k in keys}
         top = max(rates.values()) if rates else math.nan

@@ -16,6 +16,7 @@ Units: the channel's ``unit_string`` property, else DAQmx's ``NI_UnitDescription
 
 from __future__ import annotations
 
+import logging
 import math
 from pathlib import Path
 from typing import Any
@@ -27,6 +28,8 @@ from smartrotor.records.record import ChannelInfo, Record
 from smartrotor.records.registry import register_format
 
 _TIME_NAMES = {"time", "t", "zeit", "timestamp", "time stamp"}
+_LEAD_IN = b"TDSm"
+_LEAD_IN_SIZE = 28  # tag, ToC mask, version, next-segment and raw-data offsets
 
 
 def _unit(props: dict[str, Any]) -> str:
@@ -71,74 +74,211 @@ def read_tdms(path: str | Path) -> Record:
     RecordError
         If the file cannot be parsed or has no channel.
     """
+    path = Path(path)
+    with _NptdmsWarnings() as warned:
+        tdms = _open(path, warned)
+        channels, info, notes = _read_channels(path, tdms, warned)
+    if not channels:
+        unread = [f"{k!r} ({i.unsupported or 'text'})" for k, i in info.items()]
+        what = f": {', '.join(unread)}" if unread else " (no channel at all)"
+        raise RecordError(f"{path}: TDMS file has no numeric channel{what}")
+    return Record.build(path, "tdms", channels, info, notes)
+
+
+class _NptdmsWarnings(logging.Handler):
+    """Collect the warnings npTDMS logs while a file is read (a cut file, a scaling it skips)."""
+
+    def __init__(self) -> None:
+        super().__init__(logging.WARNING)
+        self.messages: list[str] = []
+
+    def emit(self, record: logging.LogRecord) -> None:  # noqa: D102 - logging API
+        self.messages.append(record.getMessage())
+
+    def take(self) -> list[str]:
+        """Return the messages logged since the last call, and forget them."""
+        out, self.messages = self.messages, []
+        return out
+
+    def __enter__(self) -> _NptdmsWarnings:
+        logging.getLogger("nptdms").addHandler(self)
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        logging.getLogger("nptdms").removeHandler(self)
+
+
+def _open(path: Path, warned: _NptdmsWarnings) -> Any:
+    """Open ``path`` with npTDMS, refusing what is not a (complete enough) TDMS file."""
     from nptdms import TdmsFile
 
-    path = Path(path)
+    try:
+        with path.open("rb") as fh:
+            head = fh.read(4)
+    except OSError as exc:
+        raise RecordError(f"{path}: not readable ({exc})") from exc
+    if not head:
+        raise RecordError(f"{path}: empty file (0 bytes), not a TDMS file")
+    size = path.stat().st_size
+    if head != _LEAD_IN:
+        kind = " (a TDMS index file)" if head == b"TDSh" else ""
+        raise RecordError(f"{path}: not a TDMS file{kind}: it does not start with the TDMS "
+                          f"lead-in tag 'TDSm' (first bytes {head!r})")
+    if size < _LEAD_IN_SIZE:
+        raise RecordError(f"{path}: TDMS file cut short: {size} bytes, less than the "
+                          f"{_LEAD_IN_SIZE}-byte lead-in of its first segment")
     try:
         tdms = TdmsFile.read(path)
     except Exception as exc:  # npTDMS raises several types for corrupt files
-        raise RecordError(f"{path}: not a readable TDMS file ({exc})") from exc
+        raise RecordError(f"{path}: not a readable TDMS file ({type(exc).__name__}: "
+                          f"{exc})") from exc
+    for message in warned.messages:
+        if message.startswith("Last segment metadata is incomplete") and not any(
+                True for g in tdms.groups() for _ in g.channels()):
+            raise RecordError(f"{path}: TDMS file cut short: the metadata of its first "
+                              "segment is incomplete, it holds no channel")
+    return tdms
+
+
+def _file_notes(path: Path, messages: list[str]) -> list[str]:
+    """Reader notes from npTDMS's warnings about the file as a whole (a cut last segment)."""
+    notes = []
+    if any(m.startswith("Last segment metadata is incomplete") for m in messages):
+        notes.append(f"truncated_file: {path.name} was cut: the metadata of its last segment "
+                     "is incomplete, that segment is not read (npTDMS)")
+    if any(m.startswith("Last segment of file has less data") for m in messages):
+        notes.append(f"truncated_file: {path.name} was cut: its last segment holds less data "
+                     "than its lead-in says; the samples present are read (npTDMS)")
+    return notes
+
+
+def _read_channels(path: Path, tdms: Any, warned: _NptdmsWarnings
+                   ) -> tuple[dict[str, np.ndarray], dict[str, ChannelInfo], list[str]]:
+    """Every channel of an open TDMS file: samples, what the file says of each, notes."""
     channels: dict[str, np.ndarray] = {}
     info: dict[str, ChannelInfo] = {}
-    notes: list[str] = []
+    notes: list[str] = _file_notes(path, warned.take())
+    origin: dict[str, tuple[str, str]] = {}
     relative: dict[str, np.ndarray] = {}  # timestamp channels: seconds from their first
     for group in tdms.groups():
         members = []
         for ch in group.channels():
             key = f"{group.name}/{ch.name}"
+            if key in origin:
+                other = origin[key]
+                raise RecordError(
+                    f"{path}: channel key {key!r} is both group {other[0]!r} channel "
+                    f"{other[1]!r} and group {group.name!r} channel {ch.name!r}; the two "
+                    "cannot be told apart (rename a group or channel)")
+            origin[key] = (group.name, ch.name)
             props = dict(ch.properties)
             try:
                 raw = ch[:]
             except Exception as exc:
-                raise RecordError(f"{path}: channel {key!r}: data not readable ({exc})") from exc
+                raise RecordError(f"{path}: channel {key!r}: data not readable "
+                                  f"({type(exc).__name__}: {exc})") from exc
+            skipped = [m for m in warned.take() if m.startswith("Unsupported scale type")]
+            skipped += _unsupported_scaling(props, group.properties, tdms.properties)
             raw = np.asarray(raw)
             kind, unit = "signal", _unit(props)
+            if skipped:
+                info[key] = ChannelInfo(
+                    key=key, name=ch.name, group=group.name, unit=unit, kind="text",
+                    n_samples=int(raw.size),
+                    unsupported=f"{skipped[0]} (npTDMS gives the raw, unscaled values)")
+                notes.append(f"unsupported_scaling: channel {key!r}: {skipped[0]}; not read")
+                continue
             if np.issubdtype(raw.dtype, np.datetime64):
                 kind, unit = "timestamp", "s"
                 ns = raw.astype("datetime64[ns]").astype(np.int64)
+                nat = np.isnat(raw)
                 values = ns / 1e9  # POSIX seconds
-                relative[key] = (ns - ns[0]) / 1e9 if ns.size else ns.astype(float)
+                first = ns[~nat][0] if np.any(~nat) else 0
+                relative[key] = (ns - first) / 1e9  # from integers: no rounding of 1e18 ns
+                values[nat] = relative[key][nat] = math.nan
             elif raw.dtype.kind in "biuf":
                 values = raw.astype(float)
-            elif raw.dtype.kind == "c":
-                notes.append(f"complex_channel: channel {key!r} is complex; not read")
-                info[key] = ChannelInfo(key=key, name=ch.name, group=group.name, unit=unit,
-                                        kind="text", n_samples=int(raw.size))
-                continue
             else:
+                what = "complex samples" if raw.dtype.kind == "c" else "text, not samples"
+                if raw.dtype.kind == "c":
+                    notes.append(f"complex_channel: channel {key!r} is complex; not read")
                 info[key] = ChannelInfo(key=key, name=ch.name, group=group.name, unit=unit,
-                                        kind="text", n_samples=int(raw.size))
+                                        kind="text", n_samples=int(raw.size),
+                                        unsupported=what if raw.dtype.kind == "c" else "")
                 continue
             if values.size == 0:
                 kind = "empty"
-            inc = props.get("wf_increment")
-            rate, source, irregular = math.nan, "", 0.0
-            try:
-                inc = float(inc) if inc is not None else math.nan
-            except (TypeError, ValueError):
-                inc = math.nan
-            if math.isfinite(inc) and inc > 0:
+            rate, source, irregular, conflict = math.nan, "", 0.0, ""
+            inc = _finite(props.get("wf_increment"))
+            xproblem = _x_unit_problem(props.get("wf_xunit_string"))
+            if xproblem:
+                conflict, source = xproblem, "wf_xunit_string"
+            elif math.isfinite(inc) and inc > 0:
                 rate, source = 1.0 / inc, "wf_increment"
             elif kind == "timestamp":
                 rate, irregular = _steps(relative[key])
                 source = "timestamps"
-            try:
-                t0 = float(props.get("wf_start_offset", 0.0) or 0.0)
-            except (TypeError, ValueError):
-                t0 = 0.0
+            t0 = _finite(props.get("wf_start_offset", 0.0) or 0.0)
+            t0 = t0 if math.isfinite(t0) else 0.0
             start = _iso(props.get("wf_start_time"))
-            if kind == "timestamp" and values.size:
-                start = _iso(raw[0])
+            if kind == "timestamp" and np.any(~np.isnat(raw)):
+                start = _iso(raw[~np.isnat(raw)][0])
             channels[key] = values
             info[key] = ChannelInfo(key=key, name=ch.name, group=group.name, unit=unit,
                                     rate_hz=rate, t0_s=t0, n_samples=int(values.size),
                                     time_source=source, time_irregularity=irregular, kind=kind,
-                                    start_time=start)
+                                    start_time=start, rate_conflict=conflict)
             members.append(key)
         _rates_from_time_channel(members, channels, info, relative)
-    if not channels:
-        raise RecordError(f"{path}: TDMS file has no numeric channel")
-    return Record.build(path, "tdms", channels, info, notes)
+    notes += _file_notes(path, warned.take())
+    return channels, info, list(dict.fromkeys(notes))
+
+
+#: the NI_Scale[i]_Scale_Type values npTDMS applies (nptdms.scaling); it returns the raw,
+#: unscaled values of a channel with any other
+_NPTDMS_SCALES = frozenset({"Polynomial", "Linear", "RTD", "Strain", "Table", "Thermistor",
+                            "Thermocouple", "Add", "Subtract", "AdvancedAPI"})
+
+
+def _unsupported_scaling(*levels: Any) -> list[str]:
+    """Scale types npTDMS would skip for a channel (its properties, its group's, the file's).
+
+    npTDMS takes the scaling of the first of the channel, group and file properties that
+    declares one (``NI_Number_Of_Scales`` > 0, ``NI_Scaling_Status`` not ``scaled``).
+    """
+    for props in levels:
+        props = dict(props or {})
+        try:
+            n = int(props.get("NI_Number_Of_Scales", 0) or 0)
+        except (TypeError, ValueError):
+            n = 0
+        if n <= 0 or props.get("NI_Scaling_Status", "unscaled") == "scaled":
+            continue
+        types = [props.get(f"NI_Scale[{i}]_Scale_Type") for i in range(n)]
+        bad = [str(t) for t in types if t is not None and str(t) not in _NPTDMS_SCALES]
+        return [f"Unsupported scale type: {t}" for t in bad[:1]]
+    return []
+
+
+def _finite(value: Any) -> float:
+    """Return a property as a float (NaN when absent or not a number)."""
+    try:
+        return float(value) if value is not None else math.nan
+    except (TypeError, ValueError):
+        return math.nan
+
+
+def _x_unit_problem(xunit: Any) -> str:
+    """Why ``wf_xunit_string`` keeps ``wf_increment`` from being a sample interval [s] ('' if not).
+
+    LabVIEW writes ``s`` for time waveforms; a spectrum saved as a waveform has ``Hz``, and its
+    ``wf_increment`` is a frequency step.  Any other unit is refused rather than guessed.
+    """
+    text = "" if xunit is None else str(xunit).strip()
+    if text in ("", "s"):
+        return ""
+    return (f"its wf_xunit_string is {text!r}, not 's': wf_increment is not a sample interval "
+            "in seconds (only time waveforms in seconds are read)")
 
 
 def _rates_from_time_channel(keys: list[str], channels: dict[str, np.ndarray],

@@ -1,0 +1,186 @@
+"""TDMS files as other labs' software writes them, read against npTDMS (the reference).
+
+Every channel must come with the values and rate npTDMS gives (``channel[:]``, ``1 /
+wf_increment``), or be refused naming the file, the channel and what is unsupported.  The files
+are written here with npTDMS's own writer, or are npTDMS's test files and generated test
+scenarios (``nptdms/test/data``, ``nptdms.test.scenarios``, shipped with npTDMS).
+"""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from nptdms import ChannelObject, GroupObject, RootObject, TdmsFile, TdmsWriter
+
+from smartrotor.errors import RecordError
+from smartrotor.records.registry import read_record
+
+
+def _write(path, *objects, segments=1):
+    with TdmsWriter(path) as writer:
+        for _ in range(segments):
+            writer.write_segment(list(objects))
+    return path
+
+
+def _assert_as_nptdms(path):
+    """Every numeric channel as npTDMS reads it (values, 1 / wf_increment); the rest listed."""
+    rec = read_record(path)
+    for group in TdmsFile.read(path).groups():
+        for ch in group.channels():
+            key = f"{group.name}/{ch.name}"
+            data = ch[:]
+            if data.dtype.kind in "OSUcV":
+                assert key not in rec.channels and rec.info[key].kind == "text"
+                continue
+            if np.issubdtype(data.dtype, np.datetime64):
+                ns = data.astype("datetime64[ns]").astype(np.int64)
+                np.testing.assert_allclose(rec.channels[key], ns / 1e9, rtol=0, atol=1e-6)
+                continue
+            np.testing.assert_array_equal(rec.channels[key], data.astype(float))
+            inc = ch.properties.get("wf_increment")
+            if inc is not None and ch.properties.get("wf_xunit_string", "s") == "s":
+                assert rec.channel_rates_hz[key] == pytest.approx(1.0 / inc, rel=1e-12)
+    return rec
+
+
+def _nptdms_test_files():
+    import nptdms.test
+
+    return sorted((Path(nptdms.test.__file__).parent / "data").glob("*.tdms"))
+
+
+@pytest.mark.parametrize("path", _nptdms_test_files(), ids=lambda p: p.name)
+def test_nptdms_test_files_read_as_nptdms(path):
+    """npTDMS's genuine LabVIEW test files (DAQmx raw data, big-endian, digital lines)."""
+    _assert_as_nptdms(path)
+
+
+def _scenarios():
+    from nptdms.test import scenarios
+
+    return [pytest.param(p.values[0], id=p.id) for p in scenarios.get_scenarios()]
+
+
+@pytest.mark.parametrize("generated", _scenarios())
+def test_nptdms_scenarios_read_as_nptdms(tmp_path, generated):
+    """npTDMS's generated scenarios: interleaved data, chunks, segments without metadata,
+    incomplete last segments; complex-only files are refused naming the channels."""
+    path = tmp_path / "scenario.tdms"
+    path.write_bytes(generated.get_bytes_io_file().getvalue())
+    kinds = {ch[:].dtype.kind for g in TdmsFile.read(path).groups() for ch in g.channels()}
+    if kinds and kinds <= set("OSUcV"):
+        with pytest.raises(RecordError, match="no numeric channel") as exc:
+            read_record(path)
+        assert "scenario.tdms" in str(exc.value)
+        return
+    _assert_as_nptdms(path)
+
+
+def test_multi_group_file_as_lab_software_writes_it(tmp_path):
+    """Groups of different lengths and rates, a decimated group, DAQmx-style unit and scaling
+    properties, an int16 channel with a linear scale, an empty, a string and a timestamp
+    channel, three segments and a .tdms_index file beside it."""
+    t = np.arange(200) / 5000.0
+    hall = np.round(np.sin(2 * np.pi * 60 * t), 6)
+    stamps = np.datetime64("2024-03-01T10:00:00") + np.arange(5) * np.timedelta64(1, "s")
+    scale = {"NI_Number_Of_Scales": 1, "NI_Scaling_Status": "unscaled",
+             "NI_Scale[0]_Scale_Type": "Linear", "NI_Scale[0]_Linear_Slope": 3.05e-4,
+             "NI_Scale[0]_Linear_Y_Intercept": 0.01,
+             "NI_Scale[0]_Linear_Input_Source": np.uint32(0xFFFFFFFF)}
+    wave = {"wf_increment": 1 / 5000.0, "wf_start_offset": 0.0, "wf_samples": 200,
+            "wf_start_time": np.datetime64("2024-03-01T10:00:00"), "wf_xunit_string": "s"}
+    path = tmp_path / "rig.tdms"
+    with TdmsWriter(str(path), index_file=True) as writer:
+        for seg in range(3):
+            writer.write_segment([
+                RootObject({"name": "rig"}), GroupObject("Rotor", {"rpm": 900.0}),
+                ChannelObject("Rotor", "Hall", hall,
+                              properties={**wave, "NI_UnitDescription": "Volts"}),
+                ChannelObject("Rotor", "Drive", (np.arange(200) % 300 - 150).astype(np.int16),
+                              properties={**wave, **scale, "unit_string": "V"}),
+                ChannelObject("Rotor", "Spare", np.array([], dtype=np.float64),
+                              properties=wave),
+                ChannelObject("Rotor - Decimated", "Hall", hall[::50],
+                              properties={**wave, "wf_increment": 50 / 5000.0}),
+                ChannelObject("Log", "Time", stamps),
+                ChannelObject("Log", "Operator", np.array(["ab", "cd", "ef", "gh", "ij"])),
+                ChannelObject("Log", "T", np.arange(5.0) + seg,
+                              properties={"unit_string": "Deg C"}),
+            ])
+    assert (tmp_path / "rig.tdms_index").is_file()
+    rec = _assert_as_nptdms(path)
+    assert rec.rate("Rotor/Hall") == pytest.approx(5000.0)
+    assert rec.rate("Rotor - Decimated/Hall") == pytest.approx(100.0)
+    assert rec.info["Rotor/Spare"].kind == "empty"
+    assert rec.unit("Rotor/Hall") == "Volts" and rec.unit("Log/T") == "Deg C"
+    assert rec.rate("Log/T") == pytest.approx(1.0, rel=1e-9)  # from the timestamps
+
+
+def test_channel_keys_colliding_across_groups_are_refused(tmp_path):
+    """npTDMS reads group 'A/B' channel 'c' and group 'A' channel 'B/c' as two channels: both
+    would be key 'A/B/c', one silently replaced by the other (wrong samples, wrong rate)."""
+    path = _write(tmp_path / "collide.tdms",
+                  ChannelObject("A/B", "c", np.arange(10.0), properties={"wf_increment": 1e-3}),
+                  ChannelObject("A", "B/c", -np.arange(10.0), properties={"wf_increment": 2e-3}))
+    assert len(TdmsFile.read(path).groups()) == 2
+    with pytest.raises(RecordError, match="cannot be told apart") as exc:
+        read_record(path)
+    assert "collide.tdms" in str(exc.value) and "'A/B/c'" in str(exc.value)
+
+
+def test_scaling_npTDMS_cannot_apply_is_refused(tmp_path):
+    """npTDMS returns the raw int16 counts of a channel whose NI_Scale type it does not know
+    (it only logs a warning): they must not be read as volts."""
+    props = {"wf_increment": 1e-4, "NI_Number_Of_Scales": 1, "NI_Scale[0]_Scale_Type": "Reciprocal",
+             "NI_UnitDescription": "Volts"}
+    path = _write(tmp_path / "scaled.tdms",
+                  ChannelObject("g", "bridge", np.arange(-5, 5, dtype=np.int16),
+                                properties=props),
+                  ChannelObject("g", "ok", np.arange(10.0), properties={"wf_increment": 1e-4}))
+    assert TdmsFile.read(path)["g"]["bridge"][0] == -5  # npTDMS: raw counts
+    rec = read_record(path)
+    assert "g/bridge" not in rec.channels
+    with pytest.raises(RecordError, match="cannot be read: Unsupported scale type: Reciprocal"):
+        rec.channel("bridge")
+    np.testing.assert_array_equal(rec.channel("ok"), np.arange(10.0))
+
+
+def test_spectrum_waveform_has_no_sample_rate(tmp_path):
+    """A LabVIEW spectrum saved as a waveform: wf_xunit_string 'Hz', wf_increment = df."""
+    path = _write(tmp_path / "fft.tdms",
+                  ChannelObject("FFT", "Hall", np.arange(10.0),
+                                properties={"wf_increment": 0.5, "wf_xunit_string": "Hz"}))
+    rec = read_record(path)
+    np.testing.assert_array_equal(rec.channel("Hall"), TdmsFile.read(path)["FFT"]["Hall"][:])
+    assert np.isnan(rec.rate("Hall"))
+    with pytest.raises(RecordError, match="wf_xunit_string is 'Hz'") as exc:
+        rec.select(["Hall"])
+    assert "fft.tdms" in str(exc.value) and "FFT/Hall" in str(exc.value)
+
+
+def test_empty_foreign_and_cut_files_say_what_is_wrong(tmp_path):
+    good = _write(tmp_path / "good.tdms",
+                  ChannelObject("g", "a", np.arange(100.0), properties={"wf_increment": 1e-3}))
+    data = good.read_bytes()
+    cases = {"empty.tdms": (b"", "empty file"),
+             "text.tdms": (b"LabVIEW Measurement\n", "not a TDMS file"),
+             "index.tdms": (b"TDSh" + data[4:], "TDMS index file"),
+             "lead.tdms": (data[:12], "cut short"),
+             "meta.tdms": (data[:40], "cut short")}
+    for name, (content, match) in cases.items():
+        path = tmp_path / name
+        path.write_bytes(content)
+        with pytest.raises(RecordError, match=match) as exc:
+            read_record(path)
+        assert name in str(exc.value)
+
+
+def test_cut_last_segment_is_read_as_nptdms_and_noted(tmp_path):
+    path = _write(tmp_path / "cut.tdms",
+                  ChannelObject("g", "a", np.arange(100.0), properties={"wf_increment": 1e-3}),
+                  segments=2)
+    path.write_bytes(path.read_bytes()[:-20])
+    rec = _assert_as_nptdms(path)
+    assert len(rec.channel("a")) == 200 - 3
+    assert any(n.startswith("truncated_file: cut.tdms was cut") for n in rec.notes)
