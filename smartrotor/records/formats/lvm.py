@@ -82,7 +82,8 @@ def _segment_channels(seg: dict[str, Any], mode: str, path: Path, index: int) ->
     declared = int(_number(seg.get("Channels", len(out))) or 0)
     if declared and len(out) != declared:
         raise RecordError(f"{path}: LVM segment {index + 1} declares {declared} channels but its "
-                          f"column header names {len(out)} ({', '.join(c['name'] for c in out)})")
+                          f"column header names {len(out)} ({', '.join(c['name'] for c in out)}; "
+                          "lvm-read reads as many columns as the 'Channels' line has fields)")
     for c in out:
         if c["col"] >= data.shape[1] and data.shape[0]:
             raise RecordError(f"{path}: LVM segment {index + 1}: no data column for channel "
@@ -121,8 +122,14 @@ def read_lvm(path: str | Path) -> Record:
                      f"file was cut); its last row {last[:40]!r} is dropped")
     try:
         lvm = lvm_read.read_str(text)
+    except KeyError as exc:  # a segment header without its column names and data rows
+        raise RecordError(f"{path}: LVM file has a channel header but no data (no 'X_Value' "
+                          f"column-name row and no rows after it; was the file cut?)") from exc
     except Exception as exc:
-        raise RecordError(f"{path}: not a readable LVM file ({exc})") from exc
+        raise RecordError(f"{path}: not a readable LVM file ({type(exc).__name__}: "
+                          f"{exc})") from exc
+    if "Decimal_Separator" not in _file_header(text):
+        _refuse_unstated_decimal_comma(path, lvm)
     mode = _text(lvm.get("X_Columns", "One")) or "One"
     if mode not in ("No", "One", "Multi"):
         raise RecordError(f"{path}: LVM X_Columns {mode!r} not understood (No, One or Multi)")
@@ -182,12 +189,16 @@ def read_lvm(path: str | Path) -> Record:
         if k == 0:
             dx_first = dx0
         t0 = x00 if math.isfinite(x00) else 0.0
-        finite = np.flatnonzero(np.isfinite(values))
-        n_valid = int(finite[-1] + 1) if finite.size else 0
+        # lvm-read gives NaN for a blank (or non-numeric) cell; Inf is a sample (nonfinite)
+        filled = np.flatnonzero(~np.isnan(values))
+        n_valid = int(filled[-1] + 1) if filled.size else 0
         irregular, conflict = 0.0, ""
-        if finite.size and finite.size < n_valid:
-            conflict = (f"channel {name!r} has blank cells between its samples (written "
-                        "interleaved with channels of another rate); not a uniform signal")
+        if filled.size and filled.size < n_valid:
+            blank = int(np.flatnonzero(np.isnan(values[:n_valid]))[0])
+            conflict = (f"channel {name!r} has blank cells between its samples "
+                        f"({n_valid - filled.size} of {n_valid}, the first at data row "
+                        f"{blank + 1}; or NaN / text there): written interleaved with channels "
+                        "of another rate, or not a uniform signal")
         owns_x = mode == "Multi" or math.isclose(dx0, dx_first, rel_tol=1e-9)
         if x_parts and math.isfinite(rate) and owns_x and not conflict:
             x = np.concatenate(x_parts)[:n_valid]
@@ -198,6 +209,29 @@ def read_lvm(path: str | Path) -> Record:
                                  time_irregularity=irregular, rate_conflict=conflict,
                                  kind="signal" if n_valid else "empty")
     return Record.build(path, "lvm", channels, info, notes)
+
+
+def _file_header(text: str) -> str:
+    """Return the file header: the text before the first ``***End_of_Header***``."""
+    return text.split("***End_of_Header***", 1)[0]
+
+
+def _refuse_unstated_decimal_comma(path: Path, lvm: dict[str, Any]) -> None:
+    """Refuse a file whose header omits ``Decimal_Separator`` but whose numbers use a comma.
+
+    lvm-read then takes ``.``: a ``Delta_X`` of ``1,000000E-3`` becomes the tuple ``(1,
+    0.0)`` and every data cell NaN (empty channels, no rate) instead of an error.
+    """
+    for i in range(int(lvm.get("Segments", 0))):
+        seg = lvm.get(i)
+        if not isinstance(seg, dict):
+            continue
+        for key in ("Delta_X", "X0"):
+            if any(isinstance(v, tuple) for v in seg.get(key, [])):
+                raise RecordError(
+                    f"{path}: LVM segment {i + 1}: {key} is written with a decimal comma but "
+                    "the header has no 'Decimal_Separator' line (lvm-read then reads '.'); "
+                    "add a 'Decimal_Separator' line with ',' to the file header")
 
 
 def _check_x(x: np.ndarray, dx: float, name: str) -> tuple[float, str]:

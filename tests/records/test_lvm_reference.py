@@ -1,0 +1,185 @@
+"""LVM files as LabVIEW writes them, read against lvm-read (the reference) and the LVM spec.
+
+The files are made here the way the Write To Measurement File Express VI writes them (NI's
+"Specification for the LabVIEW Measurement File (.lvm)"): a file header ending in
+``***End_of_Header***`` and a blank line, then per segment a channel header whose lines are
+padded with separators to the width of the data (two fields per channel with ``X_Columns
+Multi``), the column-name row (``X_Value`` ... ``Comment``) and the rows.  Every channel must
+come with the values lvm-read gives and the rate ``1 / Delta_X``, or be refused naming the file,
+the channel (and row) and what is wrong.
+"""
+
+import numpy as np
+import pytest
+
+from smartrotor.errors import RecordError
+from smartrotor.records.registry import read_record
+
+
+def labview_lvm(channels, delta_x, *, x_columns="One", sep="\t", decimal=".", units=None,
+                segments=1, comment="", newline="\r\n", decimal_key=True):
+    """LVM text as LabVIEW writes it: ``channels`` name -> values (NaN: a blank cell)."""
+    names = list(channels)
+    n_rows = max(len(v) for v in channels.values())
+    width = 2 * len(names) if x_columns == "Multi" else len(names)
+
+    def num(v, spec="{:.6f}"):
+        return spec.format(v).replace(".", decimal)
+
+    def line(tag, values):
+        cells = []
+        for v in values:
+            cells += [v, ""] if x_columns == "Multi" else [v]
+        return sep.join([tag] + cells + [""] * (width - len(cells) + 1))
+
+    out = ["LabVIEW Measurement" + sep, "Writer_Version" + sep + "2",
+           "Reader_Version" + sep + "2",
+           "Separator" + sep + ("Tab" if sep == "\t" else "Comma")]
+    if decimal_key:
+        out.append("Decimal_Separator" + sep + decimal)
+    out += ["Multi_Headings" + sep + ("Yes" if x_columns == "Multi" else "No"),
+            "X_Columns" + sep + x_columns, "Time_Pref" + sep + "Relative",
+            "Operator" + sep + "rig", "Date" + sep + "2024/03/01",
+            "Time" + sep + "10:00:00" + decimal + "25", "***End_of_Header***" + sep, ""]
+    per = n_rows // segments
+    for s in range(segments):
+        rows = range(s * per, (s + 1) * per if s < segments - 1 else n_rows)
+        out += [line("Channels", [str(len(names))] + [""] * (len(names) - 1)),
+                line("Samples", [str(int(np.sum(~np.isnan(np.asarray(channels[n])[rows.start:
+                                                                             rows.stop]))))
+                                 for n in names]),
+                line("Date", ["2024/03/01"] * len(names)),
+                line("Time", ["10:00:00"] * len(names))]
+        if units:
+            out.append(line("Y_Unit_Label", units))
+        out += [line("X_Dimension", ["Time"] * len(names)),
+                line("X0", [num(rows.start * delta_x[n], "{:.16E}") for n in names]),
+                line("Delta_X", [num(delta_x[n], "{:.6E}") for n in names]),
+                "***End_of_Header***" + sep * (width + 1)]
+        heads = ([c for n in names for c in ("X_Value", n)] if x_columns == "Multi"
+                 else ["X_Value"] + names)
+        out.append(sep.join(heads + ["Comment"]))
+        for r in rows:
+            cells = [] if x_columns == "Multi" else [
+                "" if x_columns == "No" else num(r * delta_x[names[0]])]
+            for n in names:
+                v = channels[n][r] if r < len(channels[n]) else np.nan
+                cell = "" if np.isnan(v) else num(v)
+                cells += [num(r * delta_x[n]), cell] if x_columns == "Multi" else [cell]
+            if comment and r % 4 == 0:
+                cells.append(comment)
+            out.append(sep.join(cells))
+        out.append("")
+    return newline.join(out) + newline
+
+
+def _lvm_read_reference(raw):
+    """Channel name -> (values, Delta_X) as lvm-read gives them (segments joined)."""
+    import lvm_read
+
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError:
+        text = raw.decode("cp1252")
+    lvm = lvm_read.read_str(text)
+    multi = lvm.get("X_Columns") == "Multi"
+    out = {}
+    for s in range(lvm["Segments"]):
+        seg, k = lvm[s], -1
+        for j, name in enumerate(seg["Channel names"]):
+            if name == "Comment" or (name == "X_Value" and lvm.get("X_Columns") != "No"):
+                continue
+            k += 1
+            col = seg["data"][:, j]
+            if lvm["Segments"] > 1:
+                col = col[: np.flatnonzero(~np.isnan(col))[-1] + 1]
+            vals, dx = out.get(name, (np.empty(0), seg["Delta_X"][2 * k if multi else k]))
+            out[name] = (np.concatenate([vals, col]), dx)
+    return out
+
+
+T = np.arange(48) / 2000.0
+CHANNELS = {"Hall": np.round(np.sin(2 * np.pi * 50 * T), 6),
+            "Drive": np.round(120 * np.cos(2 * np.pi * 50 * T), 6)}
+DX = {"Hall": 5e-4, "Drive": 5e-4}
+VARIANTS = {
+    "tab-one-crlf": {},
+    "tab-multi-comma": {"x_columns": "Multi", "decimal": ","},
+    "tab-no-comma-comments": {"x_columns": "No", "decimal": ",", "comment": "Stufe 1"},
+    "comma-sep-one": {"sep": ",", "newline": "\n"},
+    "multi-3-segments": {"x_columns": "Multi", "segments": 3},
+    "no-2-segments-comma": {"x_columns": "No", "decimal": ",", "segments": 2},
+    "one-units-comments": {"units": ["Volts", "Volts"], "comment": "run 7"},
+}
+
+
+@pytest.mark.parametrize("bom", [False, True], ids=["plain", "bom"])
+@pytest.mark.parametrize("variant", VARIANTS, ids=list(VARIANTS))
+def test_labview_variants_as_lvm_read(tmp_path, variant, bom):
+    text = labview_lvm(CHANNELS, DX, **VARIANTS[variant])
+    raw = (b"\xef\xbb\xbf" if bom else b"") + text.encode("utf-8")
+    path = tmp_path / "rig.lvm"
+    path.write_bytes(raw)
+    rec = read_record(path)
+    ref = _lvm_read_reference(raw)
+    assert sorted(rec.channels) == sorted(ref) == sorted(CHANNELS)
+    for name, (values, dx) in ref.items():
+        np.testing.assert_array_equal(rec.channels[name], values)
+        np.testing.assert_array_equal(rec.channels[name], CHANNELS[name])
+        assert rec.channel_rates_hz[name] == pytest.approx(1.0 / dx, rel=1e-12)
+        assert rec.info[name].rate_conflict == ""
+
+
+def test_latin1_units_and_names(tmp_path):
+    chans = {"Temperatur (°C)": CHANNELS["Hall"], "Kraft": CHANNELS["Drive"]}
+    text = labview_lvm(chans, {k: 5e-4 for k in chans}, units=["°C", "N"], decimal=",",
+                       comment="Lüfter an")
+    path = tmp_path / "latin.lvm"
+    path.write_bytes(text.encode("latin-1"))
+    rec = read_record(path)
+    ref = _lvm_read_reference(path.read_bytes())
+    assert rec.unit("Temperatur (°C)") == "°C"
+    for name, (values, _) in ref.items():
+        np.testing.assert_array_equal(rec.channels[name], values)
+
+
+def test_inf_sample_is_a_sample_not_a_blank(tmp_path):
+    """lvm-read reads 'Inf' as inf: a sample (the nonfinite check's), not a blank cell."""
+    hall = CHANNELS["Hall"].copy()
+    hall[10] = np.inf
+    path = tmp_path / "inf.lvm"
+    path.write_text(labview_lvm({"Hall": hall, "Drive": CHANNELS["Drive"]}, DX)
+                    .replace("inf", "Inf"))
+    rec = read_record(path)
+    np.testing.assert_array_equal(rec.channel("Hall"),
+                                  _lvm_read_reference(path.read_bytes())["Hall"][0])
+    assert rec.info["Hall"].rate_conflict == ""
+    assert rec.select(["Hall"]).n_samples == 48
+
+
+def test_blank_cells_name_the_row(tmp_path):
+    hall = CHANNELS["Hall"].copy()
+    hall[10] = np.nan
+    path = tmp_path / "blank.lvm"
+    path.write_text(labview_lvm({"Hall": hall, "Drive": CHANNELS["Drive"]}, DX))
+    conflict = read_record(path).info["Hall"].rate_conflict
+    assert "'Hall'" in conflict and "data row 11" in conflict
+
+
+def test_header_without_data_says_so(tmp_path):
+    text = labview_lvm(CHANNELS, DX)
+    path = tmp_path / "cut.lvm"
+    path.write_text(text[: text.index("X_Value")])
+    with pytest.raises(RecordError, match="no data") as exc:
+        read_record(path)
+    assert "cut.lvm" in str(exc.value) and "KeyError" not in str(exc.value)
+
+
+def test_decimal_comma_without_decimal_separator_line_is_refused(tmp_path):
+    """Without the header's Decimal_Separator (LVM spec: LVM 2.0 added it) lvm-read takes '.':
+    every cell of '0,5' becomes NaN and Delta_X '5,0E-4' a tuple: empty channels, no rate."""
+    path = tmp_path / "old.lvm"
+    path.write_text(labview_lvm(CHANNELS, DX, decimal=",", decimal_key=False))
+    with pytest.raises(RecordError, match="decimal comma") as exc:
+        read_record(path)
+    assert "old.lvm" in str(exc.value) and "Decimal_Separator" in str(exc.value)
