@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from smartrotor.errors import InputError, RecordError
-from smartrotor.records.formats.lvm import decode_text
+from smartrotor.records.formats.lvm import decode_text, print_resolution
 from smartrotor.records.record import ChannelInfo, Record
 from smartrotor.records.registry import register_format
 from smartrotor.units import convert
@@ -90,8 +90,9 @@ def detect_delimiter(lines: list[str]) -> str:
 def read_csv(path: str | Path) -> Record:
     """Read a CSV record into a :class:`Record`.
 
-    The sample rate is the inverse of the median time step; the largest relative deviation of a
-    step from the median is kept as the channels' ``time_irregularity`` for the quality checks.
+    The sample rate is the inverse of the mean time step; the largest relative deviation of a
+    step from it, less the print resolution of the time column, is kept as the channels'
+    ``time_irregularity`` for the quality checks.
 
     Raises
     ------
@@ -156,10 +157,18 @@ def read_csv(path: str | Path) -> Record:
     if not np.all(np.isfinite(t)):
         raise RecordError(f"{path}: time column {header[tcol]!r} has blank or non-finite values")
     steps = np.diff(t)
-    step = float(np.median(steps))
-    if not np.isfinite(step) or step <= 0 or np.any(steps <= 0):
-        raise RecordError(f"{path}: time column {header[tcol]!r} is not increasing")
-    irregular = float(np.max(np.abs(steps - step)) / step)
+    if np.any(~(steps > 0)):
+        first = int(np.flatnonzero(~(steps > 0))[0])
+        raise RecordError(f"{path} line {table[first + 1][0]}: time column {header[tcol]!r} "
+                          f"is not increasing ({t[first]:.9g} s, then {t[first + 1]:.9g} s)")
+    # the mean step: times printed with few decimals (0.3, 0.4, 0.3 ms at 3 kHz) have a
+    # median step that is off by the print resolution, their mean step is not
+    step = float((t[-1] - t[0]) / (t.size - 1))
+    # a step is only known to the print resolution of the column (as for LVM X columns)
+    res = float(np.diff(convert(np.array([0.0, print_resolution(data[:, tcol])]), t_unit,
+                                "s"))[0])
+    slack = min(res, 0.5 * step)
+    irregular = float(max(np.max(np.abs(steps - step)) - slack, 0.0) / step)
     source = f"time column {header[tcol]!r}" + (" (seconds assumed)" if assumed else "")
     channels, info = {}, {}
     for i, name in enumerate(names):

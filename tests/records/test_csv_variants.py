@@ -1,0 +1,55 @@
+"""CSV records as spreadsheet and DAQ software write them, against the values written.
+
+No library is the reference for CSV: the reference is the file's own time column (its rate is
+the number of steps over the time it spans) and the numbers as printed.
+"""
+
+import numpy as np
+import pytest
+
+from smartrotor.errors import RecordError
+from smartrotor.records.registry import read_record
+
+RATE = 3000.0
+N = 3000
+T = np.arange(N) / RATE
+HALL = np.round(np.sin(2 * np.pi * 45 * T), 5)
+
+
+def _write(path, header, rows, newline="\n", encoding="utf-8"):
+    path.write_bytes((newline.join([*header, *rows]) + newline).encode(encoding))
+    return path
+
+
+def test_time_printed_to_the_resolution_of_the_logger(tmp_path):
+    """A 3 kHz record whose time column is printed in ms with one decimal (0.0, 0.3, 0.7,
+    1.0 ...): the median step (0.3 ms) gave 3333 Hz and a 'time_irregular' refusal."""
+    rows = [f"{t * 1e3:.1f};{v:.5f}".replace(".", ",") for t, v in zip(T, HALL, strict=True)]
+    path = _write(tmp_path / "logger.csv", ["Zeit [ms];Hall [V]"], rows, newline="\r\n",
+                  encoding="cp1252")
+    rec = read_record(path)
+    assert rec.sample_rate_hz == pytest.approx(RATE, rel=1e-4)
+    assert rec.time_irregularity == 0.0
+    np.testing.assert_array_equal(rec.channel("Hall"), HALL)
+
+
+def test_semicolon_decimal_comma_units_row(tmp_path):
+    rows = [f"{t:.6f};{v:.5f};{2 * v:.5f}".replace(".", ",")
+            for t, v in zip(T, HALL, strict=True)]
+    path = _write(tmp_path / "units.csv", ["Time;Hall;Drive", "s;V;V"], rows)
+    rec = read_record(path)
+    # times printed to 1 µs over 1 s: the rate is known to 1e-6 (the median step, 333 or
+    # 334 µs, was 0.1 % off)
+    assert rec.sample_rate_hz == pytest.approx(RATE, rel=1e-6)
+    assert rec.unit("Hall") == "V" and rec.unit("Drive") == "V"
+    np.testing.assert_array_equal(rec.channel("Drive"), np.round(2 * HALL, 5))
+
+
+def test_time_going_back_names_the_line(tmp_path):
+    t = T.copy()
+    t[[100, 101]] = t[[101, 100]]
+    rows = [f"{a:.6f},{v:.5f}" for a, v in zip(t, HALL, strict=True)]
+    path = _write(tmp_path / "back.csv", ["time [s],Hall [V]"], rows)
+    with pytest.raises(RecordError, match="not increasing") as exc:
+        read_record(path)
+    assert "back.csv line 103" in str(exc.value)
