@@ -16,6 +16,8 @@ missing_channel             yes*   a channel the test needs is not mapped or not
 empty_channel               yes    a mapped channel holds no samples
 mixed_rates                 yes    mapped channels at different rates (unless ``resample: true``)
 nonfinite                   yes*   NaN/Inf samples in a used channel (*warning if optional)
+flat_channel                yes*   every sample of a used channel equal (dead or saturated
+                                   sensor; *warning if optional)
 length_mismatch             yes    mapped channels of one record differ in length
 clipping                    no**   samples at the ADC rails (``adc_range``) or flat-topped
                                    (**excluded from identification)
@@ -115,13 +117,25 @@ def check_channels(
 
 def check_nonfinite(data: Mapping[str, np.ndarray], required: set[str],
                     labels: Mapping[str, str]) -> list[Flag]:
-    """NaN/Inf samples per canonical channel (fatal in required channels)."""
+    """Flag samples that are no measurement, per canonical channel (fatal if required).
+
+    ``nonfinite``: NaN/Inf samples.  ``flat_channel``: every finite sample the same value (a
+    disconnected, dead or fully saturated sensor; a flat flap channel gave a flap amplitude of
+    1e-15 deg with an arbitrary phase and status ok).
+    """
     flags = []
     for name, values in data.items():
-        bad = int(np.count_nonzero(~np.isfinite(values)))
+        label = labels.get(name, name)
+        v = np.asarray(values, dtype=float)
+        bad = int(np.count_nonzero(~np.isfinite(v)))
         if bad:
-            flags.append(Flag("nonfinite", labels.get(name, name),
-                              f"{bad} NaN/Inf samples in channel {labels.get(name, name)!r}",
+            flags.append(Flag("nonfinite", label,
+                              f"{bad} NaN/Inf samples in channel {label!r}", name in required))
+        finite = v[np.isfinite(v)]
+        if finite.size > 1 and np.all(finite == finite[0]):
+            flags.append(Flag("flat_channel", label,
+                              f"channel {label!r} is flat: all {finite.size} samples equal "
+                              f"{finite[0]:.6g} (sensor disconnected, dead or saturated)",
                               name in required))
     return flags
 

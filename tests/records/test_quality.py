@@ -105,6 +105,24 @@ def test_flat_top_without_rails(campaign, tmp_path):
     assert "clipping" in _codes(s)
 
 
+def test_flat_lined_channels(campaign, tmp_path):
+    """A dead flap sensor (every sample 0.731 V) gave status ok, usable for the
+    identification, with a flap amplitude of 1e-15 deg and an arbitrary phase."""
+    _break(campaign, "a.tdms", lambda c, fs: ({**c, "Hall": np.full_like(c["Hall"], 0.731)}, fs))
+    s = _run(campaign, tmp_path, "r900-4rev")
+    assert s["status"] == "failed" and "flat_channel" in _codes(s)
+    assert "a.tdms" in s["error"] and "Rotor/Hall" in s["error"] and "0.731" in s["error"]
+    assert not s["usable_for_identification"]
+
+
+def test_flat_optional_channel_warns(campaign, tmp_path):
+    _break(campaign, "a.tdms", lambda c, fs: ({**c, "Bal3": np.zeros_like(c["Bal3"])}, fs))
+    s = _run(campaign, tmp_path, "r900-4rev")
+    flat = [f for f in s["quality_flags"] if f["code"] == "flat_channel"]
+    assert s["status"] == "ok" and len(flat) == 1 and not flat[0]["fatal"]
+    assert "Rotor/Bal3" in flat[0]["message"]
+
+
 def test_sample_rate_mismatch_between_tdms_channels(campaign, tmp_path):
     from nptdms import ChannelObject, TdmsWriter
 
