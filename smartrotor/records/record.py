@@ -282,6 +282,7 @@ class Record:
         channels = {k: _declared(self.channels[k], infos[k].n_samples) for k in keys}
         rates = {k: infos[k].rate_hz for k in keys}
         top = max(rates.values()) if rates else math.nan
+        _same_start(self.source, infos, top)
         differ = {k: r for k, r in rates.items() if abs(r - top) > RATE_MATCH * top}
         if differ:
             listing = ", ".join(f"{k!r} {r:.6g} Hz" for k, r in rates.items())
@@ -308,6 +309,33 @@ class Record:
         infos = {k: replace(i, n_samples=len(channels[k])) for k, i in infos.items()}
         return Record.build(self.source, self.format, channels, infos, notes=self.notes,
                             sha256=self.sha256)
+
+
+def _same_start(source: str, infos: Mapping[str, ChannelInfo], rate: float) -> None:
+    """Refuse channels whose absolute first-sample times differ by half a sample or more.
+
+    TDMS channels of different DAQ tasks carry their own ``wf_start_time``; taken as one
+    record they would be shifted against each other (phases wrong by the offset).
+    """
+    starts = {}
+    for k, inf in infos.items():
+        if not inf.start_time or inf.kind == "timestamp":
+            continue
+        try:
+            stamp = np.datetime64(inf.start_time, "ns")
+        except (TypeError, ValueError):
+            continue
+        if not np.isnat(stamp):
+            starts[k] = (stamp - np.datetime64(0, "ns")).astype(np.int64) / 1e9 + inf.t0_s
+    if len(starts) < 2 or not math.isfinite(rate):
+        return
+    first, last = min(starts.values()), max(starts.values())
+    if last - first >= 0.5 / rate:
+        listing = ", ".join(f"{k!r} {infos[k].start_time}" for k in starts)
+        raise RecordError(
+            f"{source}: the mapped channels start at different times ({listing}; "
+            f"{last - first:.6g} s apart, more than half a sample): they were not sampled "
+            "together (map channels of one acquisition)")
 
 
 def _declared(values: np.ndarray, n_declared: int) -> np.ndarray:

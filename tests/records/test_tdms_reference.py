@@ -184,3 +184,37 @@ def test_cut_last_segment_is_read_as_nptdms_and_noted(tmp_path):
     rec = _assert_as_nptdms(path)
     assert len(rec.channel("a")) == 200 - 3
     assert any(n.startswith("truncated_file: cut.tdms was cut") for n in rec.notes)
+
+
+def test_channels_of_two_acquisitions_are_not_taken_as_one(tmp_path):
+    """Two DAQ tasks logged to two groups, the same rate, started 0.25 s apart (their
+    wf_start_time, as npTDMS reads it): as one record they were shifted by 0.25 s (phases)."""
+    def wave(start):
+        return {"wf_increment": 1e-3, "wf_start_offset": 0.0,
+                "wf_start_time": np.datetime64(start, "us")}
+
+    path = _write(tmp_path / "tasks.tdms",
+                  ChannelObject("Task A", "Hall", np.sin(np.arange(50.0)),
+                                properties=wave("2024-03-01T10:00:00.000")),
+                  ChannelObject("Task A", "Pulse", np.cos(np.arange(50.0)),
+                                properties=wave("2024-03-01T10:00:00.000")),
+                  ChannelObject("Task B", "Drive", np.cos(np.arange(50.0)),
+                                properties=wave("2024-03-01T10:00:00.250")))
+    ref = TdmsFile.read(path)
+    assert ref["Task A"]["Hall"].properties["wf_start_time"] != \
+        ref["Task B"]["Drive"].properties["wf_start_time"]
+    rec = _assert_as_nptdms(path)
+    assert rec.select(["Hall", "Pulse"]).n_samples == 50
+    with pytest.raises(RecordError, match="start at different times") as exc:
+        rec.select(["Hall", "Drive"])
+    assert "tasks.tdms" in str(exc.value) and "0.25 s apart" in str(exc.value)
+
+
+def test_time_channel_without_unit_is_taken_in_seconds_and_says_so(tmp_path):
+    path = _write(tmp_path / "clock.tdms",
+                  ChannelObject("Log", "Time", np.arange(10.0) * 2.0),  # ms? no unit written
+                  ChannelObject("Log", "Hall", np.arange(10.0)))
+    rec = read_record(path)
+    assert rec.rate("Hall") == pytest.approx(0.5)
+    assert rec.info["Log/Hall"].time_unit_assumed
+    assert "seconds assumed" in rec.info["Log/Hall"].time_source

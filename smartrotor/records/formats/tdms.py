@@ -12,6 +12,11 @@ start:
 - string channels are listed (kind ``text``) but hold no samples.
 
 Units: the channel's ``unit_string`` property, else DAQmx's ``NI_UnitDescription``.
+
+Refused or marked, rather than read wrongly: two channels with one ``group/channel`` key, a
+scaling type npTDMS does not apply (kind ``text``, :attr:`ChannelInfo.unsupported`), a
+``wf_xunit_string`` other than ``s`` (no rate), a unitless time channel (seconds assumed, and
+said); a cut last segment is read as npTDMS reads it (note ``truncated_file``).
 """
 
 from __future__ import annotations
@@ -312,6 +317,9 @@ def _rates_from_time_channel(keys: list[str], channels: dict[str, np.ndarray],
             continue
         rate, irregular = _steps(clock[1])
         t0 = float(clock[1][0]) if info[clock[0]].kind != "timestamp" else 0.0
+        # a time channel without a unit is taken in seconds, and says so (as a CSV 'Time')
+        assumed = info[clock[0]].kind != "timestamp" and not info[clock[0]].unit
         info[key] = replace(inf, rate_hz=rate, t0_s=t0, time_irregularity=irregular,
-                            time_source=f"time channel {clock[0]!r}",
-                            start_time=info[clock[0]].start_time)
+                            time_source=f"time channel {clock[0]!r}"
+                                        + (" (seconds assumed)" if assumed else ""),
+                            time_unit_assumed=assumed, start_time=info[clock[0]].start_time)
