@@ -53,3 +53,26 @@ def test_time_going_back_names_the_line(tmp_path):
     with pytest.raises(RecordError, match="not increasing") as exc:
         read_record(path)
     assert "back.csv line 103" in str(exc.value)
+
+
+def test_utf16_unicode_text_export(tmp_path):
+    """A spreadsheet's 'Unicode text' export: UTF-16 with its byte-order mark, Tab, decimal
+    comma (it was decoded as Windows-1252: no time column found)."""
+    rows = [f"{t:.6f}\t{v:.5f}".replace(".", ",") for t, v in zip(T, HALL, strict=True)]
+    path = tmp_path / "unicode.csv"
+    path.write_bytes(("time [s]\tHall [V]\r\n" + "\r\n".join(rows) + "\r\n").encode("utf-16"))
+    rec = read_record(path)
+    np.testing.assert_array_equal(rec.channel("Hall"), HALL)
+    assert rec.sample_rate_hz == pytest.approx(RATE, rel=1e-6)
+    assert not any(n.startswith("text_encoding") for n in rec.notes)
+
+
+def test_binary_file_named_csv(tmp_path):
+    from nptdms import ChannelObject, TdmsWriter
+
+    path = tmp_path / "run.csv"
+    with TdmsWriter(str(path)) as writer:
+        writer.write_segment([ChannelObject("g", "a", np.arange(10.0))])
+    with pytest.raises(RecordError, match="binary file, not CSV text") as exc:
+        read_record(path)
+    assert "run.csv" in str(exc.value) and "TDMS" in str(exc.value)

@@ -11,7 +11,8 @@ Accepted variants (``data/raw/README.md``):
   the pipeline then checks the rate against the run sheet or campaign).
 - **Delimiter** ``,``, ``;``, Tab or ``|``, detected from the header and the first rows;
   **decimal comma** (``0,5;1,25``) detected when the delimiter is not a comma.
-- **Text**: UTF-8 (with or without byte-order mark), else Windows-1252.
+- **Text**: UTF-8 (with or without byte-order mark), UTF-16 with its byte-order mark, else
+  Windows-1252; a binary file (NUL bytes) is refused.
 - A file that does not end with an end of line was cut: the last row is dropped and the record
   says so (note ``truncated_last_line``); a row with the wrong number of fields elsewhere is
   refused, naming its line.
@@ -26,7 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from smartrotor.errors import InputError, RecordError
-from smartrotor.records.formats.lvm import decode_text, print_resolution
+from smartrotor.records.formats.lvm import UTF16_BOMS, decode_text, print_resolution
 from smartrotor.records.record import ChannelInfo, Record
 from smartrotor.records.registry import register_format
 from smartrotor.units import convert
@@ -102,11 +103,15 @@ def read_csv(path: str | Path) -> Record:
     """
     path = Path(path)
     try:
-        text, encoding = decode_text(path.read_bytes())
+        raw = path.read_bytes()
     except OSError as exc:
         raise RecordError(f"{path}: not a readable CSV file ({exc})") from exc
+    if not raw.startswith(UTF16_BOMS) and b"\x00" in raw[:4096]:
+        kind = " (a TDMS file: rename it .tdms)" if raw.startswith(b"TDSm") else ""
+        raise RecordError(f"{path}: a binary file, not CSV text{kind}")
+    text, encoding = decode_text(raw)
     notes: list[str] = []
-    if encoding != "utf-8":
+    if encoding == "cp1252":
         notes.append(f"text_encoding: {path.name} is not UTF-8; decoded as Windows-1252")
     raw_lines = text.splitlines()
     numbered = [(i + 1, ln) for i, ln in enumerate(raw_lines)]

@@ -33,6 +33,9 @@ from smartrotor.errors import RecordError
 from smartrotor.records.record import ChannelInfo, Record
 from smartrotor.records.registry import register_format
 
+#: byte-order marks of UTF-16 text (little and big endian)
+UTF16_BOMS = (b"\xff\xfe", b"\xfe\xff")
+
 #: relative difference between an X column's median step and Delta_X that is a conflict
 X_STEP_CONFLICT = 0.01
 
@@ -40,8 +43,14 @@ X_STEP_CONFLICT = 0.01
 def decode_text(raw: bytes) -> tuple[str, str]:
     """Decode the bytes of a LabVIEW/spreadsheet text file: ``(text, encoding)``.
 
-    UTF-8 (a byte-order mark is dropped) when the bytes are valid UTF-8, else Windows-1252.
+    UTF-16 when the bytes start with its byte-order mark (spreadsheet "Unicode text"), UTF-8
+    (a byte-order mark is dropped) when the bytes are valid UTF-8, else Windows-1252.
     """
+    if raw.startswith(UTF16_BOMS):
+        try:
+            return raw.decode("utf-16"), "utf-16"
+        except UnicodeDecodeError:
+            pass
     try:
         return raw.decode("utf-8-sig"), "utf-8"
     except UnicodeDecodeError:
@@ -113,7 +122,7 @@ def read_lvm(path: str | Path) -> Record:
     if not text.lstrip().startswith("LabVIEW Measurement"):
         raise RecordError(f"{path}: not an LVM file (no 'LabVIEW Measurement' first line)")
     notes: list[str] = []
-    if encoding != "utf-8":
+    if encoding == "cp1252":
         notes.append(f"text_encoding: {path.name} is not UTF-8; decoded as Windows-1252")
     cut = not text.endswith(("\n", "\r"))
     if cut:
