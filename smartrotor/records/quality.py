@@ -40,7 +40,8 @@ voltage_mismatch            no**   drive amplitude vs ``voltage_rms`` (and ``ac_
 truncated_last_line         no     a text record did not end with an end of line: its last row,
                                    cut, is dropped
 truncated_file              no     a TDMS file whose last segment was cut (npTDMS reads the
-                                   samples present; a shorter channel is ``length_mismatch``)
+                                   samples present; a shorter channel is ``length_mismatch``),
+                                   an LVM file with fewer rows than its ``Samples`` declare
 ==========================  =====  =================================================================
 """
 

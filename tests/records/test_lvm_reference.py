@@ -128,6 +128,21 @@ def test_labview_variants_as_lvm_read(tmp_path, variant, bom):
         np.testing.assert_array_equal(rec.channels[name], CHANNELS[name])
         assert rec.channel_rates_hz[name] == pytest.approx(1.0 / dx, rel=1e-12)
         assert rec.info[name].rate_conflict == ""
+    assert not any(n.startswith("truncated") for n in rec.notes)
+
+
+def test_fewer_rows_than_samples_declared_is_noted(tmp_path):
+    """The LVM spec's Samples field is the number of samples of the channel in the segment;
+    a file holding fewer rows was cut (read as lvm-read reads it, and said)."""
+    text = labview_lvm(CHANNELS, DX)
+    path = tmp_path / "short.lvm"
+    path.write_text(text.replace("Samples\t48\t48", "Samples\t4800\t4800"))
+    assert path.read_text() != text
+    rec = read_record(path)
+    np.testing.assert_array_equal(rec.channel("Hall"),
+                                  _lvm_read_reference(path.read_bytes())["Hall"][0])
+    note = next(n for n in rec.notes if n.startswith("truncated_file"))
+    assert "short.lvm" in note and "'Hall' 4800 declared, 48 rows" in note
 
 
 def test_latin1_units_and_names(tmp_path):

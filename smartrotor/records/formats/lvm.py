@@ -18,7 +18,8 @@ What LabVIEW writes, and how it is read:
 - **Segments**: several segments with the same channels and ``Delta_X`` that follow each other
   in time (``X0``) are joined; anything else is refused.
 - A file that does not end with an end of line was cut: its last row is dropped (note
-  ``truncated_last_line``).
+  ``truncated_last_line``); channels with fewer rows than their ``Samples`` fields declare are
+  read as they are and noted (``truncated_file``).
 """
 
 from __future__ import annotations
@@ -163,8 +164,10 @@ def read_lvm(path: str | Path) -> Record:
     channels: dict[str, np.ndarray] = {}
     info: dict[str, ChannelInfo] = {}
     dx_first = math.nan
+    short: list[str] = []  # channels with fewer samples than their Samples fields say
     for k, name in enumerate(names):
         parts, x_parts, n_decl, dx0, x00, unit = [], [], 0, math.nan, math.nan, ""
+        n_stated, n_rows = 0.0, 0  # the segments' Samples fields, and their data rows
         for s, (seg, lay) in enumerate(zip(segments, layouts, strict=True)):
             c = lay[k]
             data = np.asarray(seg["data"], dtype=float)
@@ -173,6 +176,8 @@ def read_lvm(path: str | Path) -> Record:
             dx = _number(_field(list(seg.get("Delta_X", [])), head))
             x0 = _number(_field(list(seg.get("X0", [])), head))
             u = _text(_field(list(seg.get("Y_Unit_Label", [])), head))
+            n_stated += _number(_field(list(seg.get("Samples", [])), head))
+            n_rows += int(data.shape[0]) if data.ndim == 2 else 0
             if s == 0:
                 dx0, x00, unit = dx, x0, u
             else:
@@ -212,11 +217,16 @@ def read_lvm(path: str | Path) -> Record:
         if x_parts and math.isfinite(rate) and owns_x and not conflict:
             x = np.concatenate(x_parts)[:n_valid]
             irregular, conflict = _check_x(x, dx0, name)
+        if math.isfinite(n_stated) and n_stated > n_rows + (1 if cut else 0):
+            short.append(f"{name!r} {n_stated:g} declared, {n_rows} rows")
         channels[name] = values
         info[name] = ChannelInfo(key=name, name=name, unit=unit, rate_hz=rate, t0_s=t0,
                                  n_samples=n_valid, time_source="Delta_X",
                                  time_irregularity=irregular, rate_conflict=conflict,
                                  kind="signal" if n_valid else "empty")
+    if short:
+        notes.append(f"truncated_file: {path.name} holds fewer samples than its header's "
+                     f"Samples fields declare (was it cut?): {', '.join(short)}")
     return Record.build(path, "lvm", channels, info, notes)
 
 
