@@ -312,26 +312,31 @@ class Record:
 
 
 def _same_start(source: str, infos: Mapping[str, ChannelInfo], rate: float) -> None:
-    """Refuse channels whose absolute first-sample times differ by half a sample or more.
+    """Refuse channels whose first-sample times differ by half a sample or more.
 
-    TDMS channels of different DAQ tasks carry their own ``wf_start_time``; taken as one
-    record they would be shifted against each other (phases wrong by the offset).
+    TDMS channels of different DAQ tasks carry their own ``wf_start_time`` (and
+    ``wf_start_offset``); taken as one record they would be shifted against each other (phases
+    wrong by the offset).  Absolute starts are compared where every channel has one.
     """
-    starts = {}
+    absolute, relative = {}, {}
     for k, inf in infos.items():
-        if not inf.start_time or inf.kind == "timestamp":
+        if inf.kind == "timestamp" or not math.isfinite(inf.t0_s):
             continue
+        relative[k] = inf.t0_s
         try:
-            stamp = np.datetime64(inf.start_time, "ns")
+            stamp = np.datetime64(inf.start_time or "NaT", "ns")
         except (TypeError, ValueError):
             continue
         if not np.isnat(stamp):
-            starts[k] = (stamp - np.datetime64(0, "ns")).astype(np.int64) / 1e9 + inf.t0_s
+            absolute[k] = (stamp - np.datetime64(0, "ns")).astype(np.int64) / 1e9 + inf.t0_s
+    # absolute starts where every channel has one, else the starts relative to the file's
+    starts = absolute if len(absolute) == len(relative) else relative
     if len(starts) < 2 or not math.isfinite(rate):
         return
     first, last = min(starts.values()), max(starts.values())
     if last - first >= 0.5 / rate:
-        listing = ", ".join(f"{k!r} {infos[k].start_time}" for k in starts)
+        listing = ", ".join(f"{k!r} {infos[k].start_time or 'start'} + {infos[k].t0_s:.6g} s"
+                            for k in starts)
         raise RecordError(
             f"{source}: the mapped channels start at different times ({listing}; "
             f"{last - first:.6g} s apart, more than half a sample): they were not sampled "

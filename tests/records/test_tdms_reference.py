@@ -208,6 +208,16 @@ def test_channels_of_two_acquisitions_are_not_taken_as_one(tmp_path):
     with pytest.raises(RecordError, match="start at different times") as exc:
         rec.select(["Hall", "Drive"])
     assert "tasks.tdms" in str(exc.value) and "0.25 s apart" in str(exc.value)
+    # no wf_start_time: the wf_start_offset of each channel, as npTDMS's time_track() gives
+    path = _write(tmp_path / "offsets.tdms",
+                  ChannelObject("g", "Hall", np.zeros(50),
+                                properties={"wf_increment": 1e-3, "wf_start_offset": 0.0}),
+                  ChannelObject("g", "Drive", np.ones(50),
+                                properties={"wf_increment": 1e-3, "wf_start_offset": 0.1}))
+    assert TdmsFile.read(path)["g"]["Drive"].time_track()[0] == pytest.approx(0.1)
+    with pytest.raises(RecordError, match="start at different times") as exc:
+        read_record(path).select(["Hall", "Drive"])
+    assert "offsets.tdms" in str(exc.value) and "0.1 s apart" in str(exc.value)
 
 
 def test_time_channel_without_unit_is_taken_in_seconds_and_says_so(tmp_path):
