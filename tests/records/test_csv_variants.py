@@ -76,3 +76,22 @@ def test_binary_file_named_csv(tmp_path):
     with pytest.raises(RecordError, match="binary file, not CSV text") as exc:
         read_record(path)
     assert "run.csv" in str(exc.value) and "TDMS" in str(exc.value)
+
+
+def test_quoted_header_with_the_delimiter_inside(tmp_path):
+    """RFC 4180 quoting, as spreadsheets write a name holding the delimiter."""
+    rows = [f"{t:.6f},{v:.5f},{-v:.5f}" for t, v in zip(T, HALL, strict=True)]
+    path = _write(tmp_path / "quoted.csv", ['time [s],"Load, axial [N]","Hall [V]"'], rows)
+    rec = read_record(path)
+    assert rec.unit("Load, axial") == "N"
+    np.testing.assert_array_equal(rec.channel("Load, axial"), HALL)
+    np.testing.assert_array_equal(rec.channel("Hall"), -HALL)
+
+
+def test_quoted_number_with_a_comma_is_refused_not_guessed(tmp_path):
+    """'"1,250"' beside the delimiter ',': 1.25 (decimal comma) or 1250 (thousands)?"""
+    rows = [f'{t:.6f},"{v + 1:.3f}"'.replace("1.", "1,") for t, v in zip(T, HALL, strict=True)]
+    path = _write(tmp_path / "ambiguous.csv", ["time [s],Hall [V]"], rows)
+    with pytest.raises(RecordError, match="thousands separator") as exc:
+        read_record(path)
+    assert "ambiguous.csv line" in str(exc.value) and "'Hall'" in str(exc.value)

@@ -10,7 +10,9 @@ Accepted variants (``data/raw/README.md``):
   Without a unit (``Time``) seconds are assumed and the channel says so (``time_unit_assumed``;
   the pipeline then checks the rate against the run sheet or campaign).
 - **Delimiter** ``,``, ``;``, Tab or ``|``, detected from the header and the first rows;
-  **decimal comma** (``0,5;1,25``) detected when the delimiter is not a comma.
+  fields may be quoted (``"Load, axial [N]"``); **decimal comma** (``0,5;1,25``) detected when
+  the delimiter is not a comma (a quoted ``"1,250"`` beside the delimiter ``,`` is refused: a
+  decimal comma or a thousands separator?).
 - **Text**: UTF-8 (with or without byte-order mark), UTF-16 with its byte-order mark, else
   Windows-1252; a binary file (NUL bytes) is refused.
 - A file that does not end with an end of line was cut: the last row is dropped and the record
@@ -20,6 +22,7 @@ Accepted variants (``data/raw/README.md``):
 
 from __future__ import annotations
 
+import csv as _csv
 import math
 import re
 from pathlib import Path
@@ -67,19 +70,29 @@ def time_column(names: list[str], units: list[str]) -> tuple[int, str, bool] | N
     return None
 
 
+def _split(line: str, delimiter: str) -> list[str]:
+    """Fields of one line: split at the delimiter outside double quotes (RFC 4180)."""
+    if '"' not in line:
+        return line.split(delimiter)
+    try:
+        return next(_csv.reader([line], delimiter=delimiter, quotechar='"'))
+    except (_csv.Error, StopIteration):  # pragma: no cover - a stray NUL or the like
+        return line.split(delimiter)
+
+
 def _fields(line: str, delimiter: str) -> list[str]:
-    return [c.strip().strip('"') for c in line.split(delimiter)]
+    return [c.strip().strip('"') for c in _split(line, delimiter)]
 
 
 def detect_delimiter(lines: list[str]) -> str:
     """Return the delimiter that splits the header and first rows into as many fields (≥ 2)."""
     sample = lines[: min(len(lines), 21)]
     for d in _DELIMITERS:
-        counts = {len(ln.split(d)) for ln in sample}
+        counts = {len(_split(ln, d)) for ln in sample}
         if len(counts) == 1 and counts.pop() >= 2:
             return d
     for d in _DELIMITERS:  # a ragged sample: the delimiter of the header
-        if len(sample[0].split(d)) >= 2:
+        if len(_split(sample[0], d)) >= 2:
             return d
     return ","
 
@@ -150,6 +163,8 @@ def read_csv(path: str | Path) -> Record:
                               f"{len(names)} (delimiter {delimiter!r})")
     if len(table) < 2:
         raise RecordError(f"{path}: expected at least 2 rows of samples, got {len(table)}")
+    # with the delimiter ',' a cell holds a comma only if it was quoted: "1,250" may be a
+    # decimal comma or a thousands separator, and is refused (non-numeric) rather than guessed
     comma = delimiter != "," and any(_DECIMAL_COMMA.match(c) for _, cells in table[:50]
                                      for c in cells)
     if comma:
@@ -212,8 +227,12 @@ def _to_array(path: Path, table: list[tuple[int, list[str]]], names: list[str],
                 try:
                     v = float(c)
                 except ValueError as exc:
+                    hint = (" (a comma in a number: decimal comma or thousands separator? Use "
+                            "';' as the delimiter with a decimal comma)"
+                            if _DECIMAL_COMMA.match(c) or re.fullmatch(r"[-+]?[\d,]+(\.\d+)?", c)
+                            and "," in c else "")
                     raise RecordError(f"{path} line {i}: column {name!r}: non-numeric value "
-                                      f"{c!r}") from exc
+                                      f"{c!r}{hint}") from exc
                 if math.isnan(v) and c.lower() != "nan":  # pragma: no cover - defensive
                     raise RecordError(f"{path} line {i}: column {name!r}: bad value {c!r}") \
                         from None
