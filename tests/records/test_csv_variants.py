@@ -95,3 +95,17 @@ def test_quoted_number_with_a_comma_is_refused_not_guessed(tmp_path):
     with pytest.raises(RecordError, match="thousands separator") as exc:
         read_record(path)
     assert "ambiguous.csv line" in str(exc.value) and "'Hall'" in str(exc.value)
+
+
+def test_absolute_time_column_keeps_its_irregular_steps(tmp_path):
+    """POSIX times (1.7e9 s) printed to 1 µs: a step 40 % long must stay 'irregular' (the
+    print resolution was once taken as 1 s for numbers that large, hiding it)."""
+    t = 1.7e9 + T
+    t[1000:] += 0.4 / RATE
+    rows = [f"{a:.6f},{v:.5f}" for a, v in zip(t, HALL, strict=True)]
+    path = _write(tmp_path / "abs.csv", ["time [s],Hall [V]"], rows)
+    rec = read_record(path)
+    assert rec.time_irregularity == pytest.approx(0.4, abs=0.01)
+    ok = _write(tmp_path / "abs_ok.csv", ["time [s],Hall [V]"],
+                [f"{a:.6f},{v:.5f}" for a, v in zip(1.7e9 + T, HALL, strict=True)])
+    assert read_record(ok).time_irregularity < 0.01

@@ -92,7 +92,8 @@ def _lvm_read_reference(raw):
             k += 1
             col = seg["data"][:, j]
             if lvm["Segments"] > 1:
-                col = col[: np.flatnonzero(~np.isnan(col))[-1] + 1]
+                filled = np.flatnonzero(~np.isnan(col))
+                col = col[: filled[-1] + 1 if filled.size else 0]
             vals, dx = out.get(name, (np.empty(0), seg["Delta_X"][2 * k if multi else k]))
             out[name] = (np.concatenate([vals, col]), dx)
     return out

@@ -272,13 +272,16 @@ def _check_x(x: np.ndarray, dx: float, name: str) -> tuple[float, str]:
 def print_resolution(x: np.ndarray) -> float:
     """Resolution of numbers printed with a fixed number of decimals (0 if finer than 1e-12).
 
-    The smallest ``10^-d`` (d = 0..12) of which every value is a whole multiple.
+    The largest ``10^-d`` (d = 0..12) of which every value is a whole multiple, to the
+    rounding of the floats themselves (absolute times, 1.7e9 s printed to 1 µs, are known to
+    about 1e-7 s, not to a millionth of their size).
     """
     x = np.asarray(x, dtype=float)
     x = x[np.isfinite(x)]
+    eps = np.finfo(float).eps
     for d in range(13):
         q = 10.0 ** -d
         scaled = x / q
-        if np.all(np.abs(scaled - np.round(scaled)) <= 1e-6 * np.maximum(1.0, np.abs(scaled))):
+        if np.all(np.abs(scaled - np.round(scaled)) <= 1e-6 + 8 * eps * np.abs(scaled)):
             return q
     return 0.0
