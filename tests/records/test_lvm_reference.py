@@ -199,3 +199,13 @@ def test_decimal_comma_without_decimal_separator_line_is_refused(tmp_path):
     with pytest.raises(RecordError, match="decimal comma") as exc:
         read_record(path)
     assert "old.lvm" in str(exc.value) and "Decimal_Separator" in str(exc.value)
+
+
+def test_comma_separator_with_decimal_comma_is_refused(tmp_path):
+    """Separator Comma with Decimal_Separator ',': lvm-read splits '0,5' into two cells and
+    drops the header line 'Decimal_Separator,,' (Hall came out as 0, 500, 1000 ... at 0.2 Hz)."""
+    path = tmp_path / "both.lvm"
+    path.write_text(labview_lvm(CHANNELS, DX, sep=",", decimal=","))
+    with pytest.raises(RecordError, match="cannot be told from the column separator") as exc:
+        read_record(path)
+    assert "both.lvm" in str(exc.value)

@@ -140,6 +140,10 @@ def read_lvm(path: str | Path) -> Record:
                           f"{exc})") from exc
     if "Decimal_Separator" not in _file_header(text):
         _refuse_unstated_decimal_comma(path, lvm)
+    if _header_value(text, "Separator").startswith("Comma") and \
+            _header_value(text, "Decimal_Separator").startswith(","):
+        raise RecordError(f"{path}: LVM header says 'Separator Comma' and 'Decimal_Separator ,': "
+                          "a number's comma cannot be told from the column separator")
     mode = _text(lvm.get("X_Columns", "One")) or "One"
     if mode not in ("No", "One", "Multi"):
         raise RecordError(f"{path}: LVM X_Columns {mode!r} not understood (No, One or Multi)")
@@ -233,6 +237,18 @@ def read_lvm(path: str | Path) -> Record:
 def _file_header(text: str) -> str:
     """Return the file header: the text before the first ``***End_of_Header***``."""
     return text.split("***End_of_Header***", 1)[0]
+
+
+def _header_value(text: str, tag: str) -> str:
+    """Return the text after ``tag`` and one separator on its file-header line ('' if none).
+
+    Read from the text, not from lvm-read, which drops a line of more than two fields (so
+    ``Decimal_Separator,,`` when the separator is a comma).
+    """
+    for line in _file_header(text).splitlines():
+        if line.startswith(tag) and len(line) > len(tag) and line[len(tag)] in "\t,":
+            return line[len(tag) + 1:].strip(" \t")
+    return ""
 
 
 def _refuse_unstated_decimal_comma(path: Path, lvm: dict[str, Any]) -> None:
