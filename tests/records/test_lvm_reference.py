@@ -209,3 +209,15 @@ def test_comma_separator_with_decimal_comma_is_refused(tmp_path):
     with pytest.raises(RecordError, match="cannot be told from the column separator") as exc:
         read_record(path)
     assert "both.lvm" in str(exc.value)
+
+
+def test_decimal_separator_line_lvm_read_drops_is_refused(tmp_path):
+    """lvm-read keeps a file-header line only if it has two fields: 'Decimal_Separator\\t,\\t'
+    is dropped, '.' taken, and every '0,5' cell read as NaN (empty channels, no error)."""
+    text = labview_lvm(CHANNELS, DX, decimal=",")
+    path = tmp_path / "padded.lvm"
+    path.write_text(text.replace("Decimal_Separator\t,", "Decimal_Separator\t,\t"))
+    assert path.read_text() != text
+    with pytest.raises(RecordError, match="lvm-read did not take it") as exc:
+        read_record(path)
+    assert "padded.lvm" in str(exc.value)

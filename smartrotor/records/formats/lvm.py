@@ -138,12 +138,17 @@ def read_lvm(path: str | Path) -> Record:
     except Exception as exc:
         raise RecordError(f"{path}: not a readable LVM file ({type(exc).__name__}: "
                           f"{exc})") from exc
-    if "Decimal_Separator" not in _file_header(text):
-        _refuse_unstated_decimal_comma(path, lvm)
     if _header_value(text, "Separator").startswith("Comma") and \
             _header_value(text, "Decimal_Separator").startswith(","):
         raise RecordError(f"{path}: LVM header says 'Separator Comma' and 'Decimal_Separator ,': "
                           "a number's comma cannot be told from the column separator")
+    stated = _header_value(text, "Decimal_Separator")[:1]
+    if stated and stated != _text(lvm.get("Decimal_Separator")):
+        raise RecordError(f"{path}: LVM header line 'Decimal_Separator' says {stated!r} but "
+                          "lvm-read did not take it (the line has more than two fields); "
+                          "remove the trailing separators of that line")
+    if not stated:
+        _refuse_unstated_decimal_comma(path, lvm)
     mode = _text(lvm.get("X_Columns", "One")) or "One"
     if mode not in ("No", "One", "Multi"):
         raise RecordError(f"{path}: LVM X_Columns {mode!r} not understood (No, One or Multi)")
