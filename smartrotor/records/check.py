@@ -117,7 +117,7 @@ def _check_row(folder: Path, cfg: CampaignConfig, line: int, row: dict) -> list[
             try:
                 record.resolve(key)
             except RecordError as exc:  # listed, but not readable: say why
-                if "cannot be read" in str(exc) or "holds text" in str(exc):
+                if any(w in str(exc) for w in ("cannot be read", "holds text", "ambiguous")):
                     why = _strip(str(exc), file)
             out.append(Problem(file, line, key, f"mapped channel {key!r} ({canonical}) {why}",
                                fatal=canonical in required))

@@ -111,8 +111,11 @@ def check_channels(
     for key, canonical in channel_map.items():
         if resolve.get(key) is None:
             fatal = canonical in required
-            flags.append(Flag("missing_channel", key,
-                              f"channel {key!r} ({canonical}) not in the record", fatal))
+            several = [n for n in file_names if n.endswith(f"/{key}")]
+            why = (f"is ambiguous: the record has {', '.join(several)}; map it as group/channel"
+                   if len(several) > 1 else "not in the record")
+            flags.append(Flag("missing_channel", key, f"channel {key!r} ({canonical}) {why}",
+                              fatal))
     return flags
 
 

@@ -173,3 +173,21 @@ def test_broken_campaign_yaml_and_missing_file(campaign, tmp_path):
     (campaign / "campaign.yaml").write_text("facility: [\n")
     s = _run(campaign, tmp_path, "r900-4rev")
     assert s["status"] == "failed" and "campaign.yaml" in s["error"]
+
+
+def test_channel_name_in_two_groups_is_named_ambiguous(campaign, tmp_path):
+    """npTDMS reads 'Rotor/Hall' and 'Rotor - Decimated/Hall' as two channels: the campaign's
+    bare 'Hall' is ambiguous, and the failure must say so rather than 'not in the record'."""
+    from nptdms import ChannelObject, TdmsFile, TdmsWriter
+
+    path = campaign / "records" / "a.tdms"
+    objects = [ChannelObject(g.name, c.name, c[:], properties=dict(c.properties))
+               for g in TdmsFile.read(path).groups() for c in g.channels()]
+    hall = next(o for o in objects if o.channel == "Hall")
+    objects.append(ChannelObject("Rotor - Decimated", "Hall", hall.data[::10],
+                                 properties={"wf_increment": 10 * hall.properties["wf_increment"]}))
+    with TdmsWriter(str(path)) as writer:
+        writer.write_segment(objects)
+    s = _run(campaign, tmp_path, "r900-4rev")
+    assert s["status"] == "failed" and "missing_channel" in _codes(s)
+    assert "ambiguous" in s["error"] and "Rotor - Decimated/Hall" in s["error"]
