@@ -3,7 +3,9 @@
 Nothing here computes physics or reads files: the figures plot what the pipeline wrote
 (``model_curves.csv``, ``test_points.csv``) and what :mod:`smartrotor.report.records` recomputed
 from the HDF5 records.  SVG text is kept as text (``svg.fonttype = none``) and the files carry no
-date, so the same inputs give the same bytes.
+date, so the same inputs give the same bytes.  Text that comes from the campaign (titles: series
+names, run ids) is drawn literally (``parse_math=False``): a ``$`` in a series name is neither
+mathtext nor an error.
 """
 
 from __future__ import annotations
@@ -185,7 +187,7 @@ def series_figure(plot: SeriesPlot) -> bytes:
             top.set_xlabel(f"per rev at {plot.rpm_fixed:.0f} rpm")
         if i == 0:
             ax.legend(loc="best", framealpha=0.85)
-    fig.suptitle(plot.title, fontsize=10)
+    fig.suptitle(plot.title, fontsize=10, parse_math=False)
     return to_svg(fig)
 
 
@@ -252,12 +254,13 @@ def ringdown_figure(p: RingdownPlot) -> bytes:
                 label="viscous + Coulomb fit")
         ax.set_yscale("log")
         ax.legend(loc="upper right", framealpha=0.85)
-        ax.text(0.03, 0.05, p.coulomb_text, transform=ax.transAxes, fontsize=8)
+        ax.text(0.03, 0.05, p.coulomb_text, transform=ax.transAxes, fontsize=8,
+                parse_math=False)
     else:
         import textwrap
 
         ax.text(0.5, 0.5, textwrap.fill(p.coulomb_text or "no Coulomb-envelope fit", 36),
-                ha="center", va="center", transform=ax.transAxes, fontsize=8)
+                ha="center", va="center", transform=ax.transAxes, fontsize=8, parse_math=False)
         ax.set_xticks([])
         ax.set_yticks([])
     ax.set_xlabel("time [ms]")
@@ -265,7 +268,7 @@ def ringdown_figure(p: RingdownPlot) -> bytes:
     ax.set_title("Coulomb envelope")
     for a in axes:
         a.grid(alpha=0.3)
-    fig.suptitle(p.title, fontsize=10)
+    fig.suptitle(p.title, fontsize=10, parse_math=False)
     return to_svg(fig)
 
 
@@ -310,7 +313,7 @@ def spectrum_figure(title: str, freq_hz: np.ndarray, amp_deg: np.ndarray,
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel("flap amplitude [deg]")
     ax.grid(alpha=0.3)
-    ax.set_title(title)
+    ax.set_title(title, parse_math=False)
     return to_svg(fig)
 
 
