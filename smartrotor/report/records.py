@@ -97,25 +97,71 @@ def ringdown_plot(h5_path: str | Path, title: str) -> tuple[RingdownPlot, dampin
         window_s=(win.start / fs, win.stop / fs), block_t=block_t, block_logmag=logm,
         fit_window_s=(mb.fit_start_s, mb.fit_end_s), fit_line=(intercept, slope),
         noise_logmag=float(np.log(damping.SNR_END * win.noise * math.sqrt(nb))), zeta=mb.zeta)
-    cf = res.coulomb
-    if cf is not None:
-        pt, pv = damping.half_cycle_peaks(seg, fs, 0.0, 10.0 * win.noise)
-        pt, pv = pt[1:], pv[1:]
-        s = cf.zeta * 2 * math.pi * cf.frequency_hz / math.sqrt(max(1 - cf.zeta**2, 1e-12))
-        tt = np.linspace(0.0, pt[-1] - pt[0], 200) if pt.size else np.empty(0)
-        b = cf.friction_rate
-        env = (cf.amplitude0 + b / s) * np.exp(-s * tt) - b / s if s > 0 else \
-            cf.amplitude0 - b * tt
-        plot.peaks_t = win.start / fs + pt
-        plot.peaks_amp = np.abs(pv - cf.offset)
-        plot.envelope_t = win.start / fs + pt[0] + tt if pt.size else tt
-        plot.envelope_amp = np.maximum(env, 1e-12)
-        plot.coulomb_text = (f"ζ = {cf.zeta:.4g}, friction F_c/k = {cf.friction_amplitude:.3g} "
-                             f"deg ({cf.n_peaks} peaks)")
+    if res.coulomb is not None:
+        (plot.peaks_t, plot.peaks_amp, plot.envelope_t, plot.envelope_amp,
+         plot.coulomb_text) = coulomb_curves(y, fs, res)
     else:
         plot.coulomb_text = next((w for w in res.warnings if w.startswith("coulomb")),
                                  "no Coulomb-envelope fit")
     return plot, res
+
+
+def coulomb_curves(y: np.ndarray, fs: float, res: damping.RingdownResult
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, str]:
+    """Half-cycle peaks and the fitted viscous + Coulomb envelope of a ring-down, as fitted.
+
+    The peaks are those the fit was made on — of the free decay and a period after it about the
+    window's offset, every turning point above 3× the noise, for the waveform fit
+    (:func:`smartrotor.signal.damping.coulomb_waveform_fit`, whose turning points lie on the
+    envelope from the first one); of the free decay above 10× the noise without the first, for
+    the peak fit (:func:`~smartrotor.signal.damping.coulomb_envelope_fit`) — and their amplitudes
+    are taken about the fitted equilibrium.  The envelope
+    ``A(t) = (A₀ + b/s) e^{−s(t − t₀)} − b/s`` starts at the first of them and ends with the
+    motion (the last turning point of the fit's half cycles, or the last peak).
+
+    Parameters
+    ----------
+    y : numpy.ndarray
+        The record's flap channel [deg].
+    fs : float
+        Sample rate [Hz].
+    res : smartrotor.signal.damping.RingdownResult
+        The ring-down analysis of ``y`` (with a Coulomb fit).
+
+    Returns
+    -------
+    peaks_t, peaks_amp, envelope_t, envelope_amp : numpy.ndarray
+        Times from the record's first sample [s] and amplitudes [deg].
+    text : str
+        ζ, the friction amplitude and how many peaks (half cycles) the fit used.
+    """
+    win, cf = res.window, res.coulomb
+    if cf is None:
+        raise InputError("no Coulomb fit to draw")
+    half = 0.5 / cf.frequency_hz                       # π/ω_d [s]
+    if cf.method == "waveform":
+        period = max(2, int(round(fs / res.frequency_hz)))
+        tail = np.asarray(y[win.start:min(win.stop + period, len(y))], dtype=float) - win.offset
+        pt, pv = damping.half_cycle_peaks(tail, fs, 0.0, 3.0 * win.noise)
+        count = f"{cf.n_peaks} half cycles"
+        end = max(cf.n_peaks - 1, 0) * half          # to the last turning point of the motion
+    else:
+        seg = np.asarray(y[win.start:win.stop], dtype=float) - win.offset
+        pt, pv = damping.half_cycle_peaks(seg, fs, 0.0, 10.0 * win.noise)
+        pt, pv = pt[1:], pv[1:]
+        count = f"{cf.n_peaks} peaks"
+        end = pt[-1] - pt[0] if pt.size else 0.0
+    s = cf.zeta * 2 * math.pi * cf.frequency_hz / math.sqrt(max(1 - cf.zeta**2, 1e-12))
+    b = cf.friction_rate
+    tt = np.linspace(0.0, max(end, pt[-1] - pt[0] if pt.size else 0.0), 200)
+    env = ((cf.amplitude0 + b / s) * np.exp(-s * tt) - b / s if s > 0
+           else cf.amplitude0 - b * tt)
+    amp = np.abs(pv - cf.offset)
+    keep = env > (0.2 * float(amp.min()) if amp.size else 0.0)   # not the plunge to 0 at the stop
+    t0 = win.start / fs + (pt[0] if pt.size else 0.0)
+    text = (f"ζ = {cf.zeta:.4g}, friction F_c/k = {cf.friction_amplitude:.3g} deg "
+            f"({count})")
+    return win.start / fs + pt, amp, t0 + tt[keep], env[keep], text
 
 
 def spectrum(h5_path: str | Path) -> tuple[np.ndarray, np.ndarray, float]:
@@ -167,4 +213,4 @@ def markers(rpm: float | None, drive_hz: float | None, n_rev: int = 10,
     return out
 
 
-__all__ = ["markers", "ringdown_plot", "spectrum"]
+__all__ = ["coulomb_curves", "markers", "ringdown_plot", "spectrum"]

@@ -9,6 +9,9 @@ import csv
 import html
 import re
 
+import numpy as np
+import pytest
+
 from smartrotor.report.campaign import write_campaign_page
 
 
@@ -47,3 +50,31 @@ def test_dollar_signs_in_a_series_name_are_text_not_mathtext(tmp_path):
     svg = (tmp_path / "reports" / "figures" / "demo" / "series-1.svg").read_bytes()
     assert series in _svg_text(svg)
     assert html.escape(series, quote=False) in page.read_text(encoding="utf8")
+
+
+def test_coulomb_panel_draws_the_fit_through_the_peaks_it_was_made_on(tmp_path):
+    # a viscous + Coulomb decay after a drive cut (ζ = 0.2, F_c/k = 0.3 deg): the ring-down's
+    # fit is the waveform fit (turning points from the first one on the envelope); the panel
+    # drew the peak fit's envelope instead, from the second peak at the first one's amplitude
+    from smartrotor.records.store import write_record_h5
+    from smartrotor.report.records import ringdown_plot
+    from smartrotor.signal.damping import coulomb_decay
+
+    fs, wd, cut = 10000.0, 2 * np.pi * 70.0, 0.1
+    t = np.arange(int(0.4 * fs)) / fs
+    drive = np.where(t < cut, 100 * np.sin(wd * t), 0.0)
+    y = np.where(t < cut, 15 * np.cos(wd * t), coulomb_decay(t, cut, 15.0, wd, 0.2, 0.3, 0.0))
+    y = y + np.random.default_rng(1).normal(0.0, 0.01, t.size)
+    write_record_h5(tmp_path / "rd.h5", {"flap": (y, "deg"), "drive": (drive, "V")},
+                    {"status": "ok", "sample_rate_hz": fs})
+    plot, res = ringdown_plot(tmp_path / "rd.h5", "rd")
+    assert res.coulomb is not None and plot.peaks_t.size >= 3
+    # the true turning points: 15 deg at the cut, then |u_{k+1}| = q|u_k| − (1 + q)Δ
+    q = np.exp(-np.pi * 0.2 / np.sqrt(1 - 0.04))
+    true = [15.0]
+    while len(true) < plot.peaks_t.size:
+        true.append(q * true[-1] - (1 + q) * 0.3)
+    assert plot.peaks_amp == pytest.approx(true, rel=0.02)
+    assert plot.envelope_t[0] == pytest.approx(plot.peaks_t[0], abs=1 / fs)
+    at_peaks = np.interp(plot.peaks_t, plot.envelope_t, plot.envelope_amp)
+    assert at_peaks == pytest.approx(plot.peaks_amp, rel=0.05)
