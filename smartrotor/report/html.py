@@ -135,8 +135,18 @@ def data_uri(payload: bytes, mime: str) -> str:
     return f"data:{mime};base64,{base64.b64encode(payload).decode('ascii')}"
 
 
+#: people's words for the ``status`` column of ``identified.csv`` that is not ``ok``
+STATUS_WORDS = {"not_identifiable": "not identifiable", "at_bound": "at bound",
+                "no_interval": "not identifiable", "no_data": "no data", "failed": "failed"}
+
+
 def identified_view(row: dict[str, Any]) -> dict[str, Any]:
     """Return a row of ``identified_parameters.csv`` as people read it.
+
+    The row's ``status`` column (``docs/identification.md``) is taken as it is — a parameter
+    whose status is not ``ok`` is never shown as identified, whatever its value and interval —
+    and its ``reason`` is shown beside it.  Without a status column (older tables) the value
+    and interval decide.
 
     Parameters
     ----------
@@ -148,31 +158,35 @@ def identified_view(row: dict[str, Any]) -> dict[str, Any]:
     dict
         ``symbol`` (markup), ``description``, ``value`` (3–4 significant digits),
         ``interval`` (or the reason there is none), ``status`` (``identified``,
-        ``not identifiable``, ``failed``), ``method``, ``n``, ``campaign``.
+        ``not identifiable``, ``at bound``, ``no data``, ``not identified``, ``failed``),
+        ``reason`` (why not identified, from the table), ``method``, ``n``, ``campaign``.
     """
     name = str(row.get("parameter") or "")
     symbol, description = SYMBOLS.get(name, (name or "—", ""))
     value = finite_number(row.get("value"))
     method = str(row.get("method") or "")
+    column = str(row.get("status") or "").strip().lower()
+    reason = str(row.get("reason") or "")
     out = {"campaign": row.get("campaign") or "", "parameter": name, "symbol": symbol,
            "description": description, "method": method, "n": row.get("n") or "",
-           "value_raw": value}
-    if value is None:
-        out.update(value="", interval="", status="failed" if method.startswith("failed")
-                   else "not identified")
+           "value_raw": value, "reason": reason}
+    failed = column == "failed" or method.startswith("failed")
+    if value is None or failed:
+        out.update(value="" if value is None else format_number(value), interval="",
+                   status="failed" if failed else STATUS_WORDS.get(column, "not identified"))
         return out
     interval = format_interval(row.get("ci_low"), row.get("ci_high"))
-    if interval == "no finite interval":
-        out.update(value=format_number(value), interval="no finite interval",
-                   status="not identifiable")
-        return out
-    lo, hi = finite_number(row.get("ci_low")), finite_number(row.get("ci_high"))
     status = "identified"
-    if lo is not None and hi is not None and value > 0 and (hi - lo) > 2.0 * value:
+    lo, hi = finite_number(row.get("ci_low")), finite_number(row.get("ci_high"))
+    if interval == "no finite interval":
+        status = "not identifiable"
+    elif lo is not None and hi is not None and value > 0 and (hi - lo) > 2.0 * value:
         status = "not identifiable"   # the 95 % interval is wider than the value itself ×2
+    if column and column != "ok":
+        status = STATUS_WORDS.get(column, column.replace("_", " "))
     out.update(value=format_number(value), interval=interval, status=status)
     return out
 
 
-__all__ = ["SYMBOLS", "data_uri", "environment", "format_interval", "format_number",
+__all__ = ["STATUS_WORDS", "SYMBOLS", "data_uri", "environment", "format_interval", "format_number",
            "identified_view", "short_sha"]

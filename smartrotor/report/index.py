@@ -142,6 +142,15 @@ def campaign_summary(processed: str | Path, campaign_dir: str | Path | None = No
     return out
 
 
+def _failure(view: Mapping[str, Any]) -> str:
+    """Return a failed identification as one line: parameter (method): reason."""
+    if not view["reason"]:
+        return str(view["method"])
+    what = view["parameter"] or "identification"
+    method = f" ({view['method']})" if view["method"] else ""
+    return f"{what}{method}: {view['reason']}"
+
+
 def write_index(path: str | Path, rotor_tables: Iterable[Rotor | Mapping[str, Any]],
                 campaigns: Sequence[Mapping[str, Any]] = (),
                 identified: Sequence[Mapping[str, Any]] = ()) -> Path:
@@ -167,7 +176,7 @@ def write_index(path: str | Path, rotor_tables: Iterable[Rotor | Mapping[str, An
     for c in campaigns:
         entry = {"synthetic": False, "description": "", "error": "", "n_failed": 0,
                  "title": c.get("name"), **c}
-        failures = [v["method"] for v in views if v["status"] == "failed"
+        failures = [_failure(v) for v in views if v["status"] == "failed"
                     and v["campaign"] in (entry["name"], entry["title"])]
         entry["errors"] = [e for e in [*c.get("errors", ()), entry["error"], *failures] if e]
         camp_list.append(entry)

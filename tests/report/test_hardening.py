@@ -78,3 +78,36 @@ def test_coulomb_panel_draws_the_fit_through_the_peaks_it_was_made_on(tmp_path):
     assert plot.envelope_t[0] == pytest.approx(plot.peaks_t[0], abs=1 / fs)
     at_peaks = np.interp(plot.peaks_t, plot.envelope_t, plot.envelope_amp)
     assert at_peaks == pytest.approx(plot.peaks_amp, rel=0.05)
+
+
+def test_the_status_and_reason_of_identified_csv_reach_the_page(tmp_path):
+    # identified.csv's status column (docs/identification.md): a parameter that is not "ok" is
+    # not shown as identified, and why is shown; a failed identification is an error in the index
+    from smartrotor.report.html import identified_view
+    from smartrotor.report.index import write_index
+
+    insensitive = {"campaign": "demo", "parameter": "mu_bearing", "value": "", "ci_low": "",
+                   "ci_high": "", "method": "forced_response_profile", "n": "0",
+                   "status": "not_identifiable", "reason": "all 1 usable point(s) insensitive"}
+    at_bound = {"campaign": "demo", "parameter": "mu_no_bearing", "value": "0.5",
+                "ci_low": "0.49", "ci_high": "0.51", "method": "forced_response_profile",
+                "n": "4", "status": "at_bound", "reason": "the best fit is at the search bound"}
+    failed = {"campaign": "demo", "parameter": "zeta", "value": "nan", "ci_low": "nan",
+              "ci_high": "nan", "method": "bench_ringdown_moving_block", "n": "0",
+              "status": "failed", "reason": "rotor <b>file</b> unreadable"}
+    assert identified_view(insensitive)["status"] == "not identifiable"
+    assert identified_view(at_bound)["status"] == "at bound"
+    assert identified_view(failed)["status"] == "failed"
+    processed = _campaign(tmp_path)
+    page = tmp_path / "reports" / "demo.html"
+    write_campaign_page(processed, page, [insensitive, at_bound, failed])
+    text = page.read_text(encoding="utf8")
+    assert "not identifiable" in text and "all 1 usable point(s) insensitive" in text
+    assert ">at bound<" in text and "the best fit is at the search bound" in text
+    assert "rotor &lt;b&gt;file&lt;/b&gt; unreadable" in text
+    index = write_index(tmp_path / "reports" / "index.html", [],
+                        [{"name": "demo", "href": "demo.html", "summary": ""}],
+                        [insensitive, at_bound, failed]).read_text(encoding="utf8")
+    assert ("error: zeta (bench_ringdown_moving_block): rotor &lt;b&gt;file&lt;/b&gt; "
+            "unreadable") in index
+    assert "the best fit is at the search bound" in index
