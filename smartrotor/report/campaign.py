@@ -199,8 +199,9 @@ def _series_plots(test_points: Sequence[Mapping[str, Any]],
             if x is not None:
                 points.append(p)
         points.sort(key=lambda p: p["x"])
-        rpm_fixed = info["rpm_fixed"] if info else (
-            float(np.median([csv_number(r, "rpm") or 0.0 for r in rows]))
+        rpm_fixed = info["rpm_fixed"] if info and info["rpm_fixed"] is not None else (
+            float(np.median([csv_number(r, "measured_rpm") or csv_number(r, "rpm") or 0.0
+                             for r in rows]))
             if swept == "excitation_hz" else None)
         plots.append(fg.SeriesPlot(title=f"{name}: {series or '(no series)'}", swept=swept,
                                    rpm_fixed=rpm_fixed,

@@ -125,6 +125,12 @@ def series_figure(plot: SeriesPlot) -> bytes:
     fig = plt.figure(figsize=(4.1 * ncol, 3.9 * nrow), layout="constrained")
     grid = fig.add_gridspec(2 * nrow, ncol, height_ratios=[3, 1.25] * nrow)
     xs = np.array([p["x"] for p in plot.points], dtype=float)
+    # one point, or all at the same x: an axis of its own width around it (matplotlib would
+    # make one of ±0.01 around the point, and the residuals' side-by-side offset its width)
+    span = float(np.ptp(xs)) if xs.size > 1 else 0.0
+    lone = span <= 0.0 and xs.size > 0
+    if lone:
+        span = max(0.1 * abs(float(xs[0])), 1.0)
     for i, (key, label, unit, std_key, kind) in enumerate(plot.quantities):
         r, c = divmod(i, ncol)
         ax = fig.add_subplot(grid[2 * r, c])
@@ -138,6 +144,13 @@ def series_figure(plot: SeriesPlot) -> bytes:
                     y = np.where(np.isfinite(cur[key]), y, np.nan)
                 ax.plot(cur["x"], y, color=style["color"], ls=style["ls"], lw=1.5,
                         label=style["label"])
+            else:   # no curve (one point, no model_curves.csv): the model at each test point
+                at = [(p["x"], p["model"].get(name, {}).get(key)) for p in plot.points]
+                at = [(x, v) for x, v in at if v is not None and np.isfinite(v)]
+                if at:
+                    ax.plot([x for x, _ in at], [v for _, v in at], ls="none",
+                            marker="_" if name == "configured" else "x", ms=14, mew=2,
+                            color=style["color"], label=style["label"] + " (at the point)")
             res, err = [], []
             for p in plot.points:
                 model = p["model"].get(name, {}).get(key)
@@ -153,8 +166,7 @@ def series_figure(plot: SeriesPlot) -> bytes:
                 else:
                     err.append(2 * s if kind == "phase" else 200.0 * s / abs(model))
             if np.isfinite(res).any():   # the two models side by side at each point
-                dx = 0.006 * (np.ptp(xs) if xs.size > 1 else 1.0) * (-1 if name == "configured"
-                                                                     else 1)
+                dx = 0.006 * span * (-1 if name == "configured" else 1)
                 axr.errorbar(xs + dx, res, yerr=np.nan_to_num(np.asarray(err), nan=0.0), fmt="o",
                              ms=4, color=style["color"], mfc="white" if name == "identified"
                              else style["color"], capsize=2, lw=1)
@@ -170,6 +182,8 @@ def series_figure(plot: SeriesPlot) -> bytes:
                 meas = ref_at + wrap_deg(meas - ref_at)
         ax.errorbar(xs, meas, yerr=2 * std, fmt="o", ms=4.5, color=TEST["color"], capsize=2.5,
                     lw=1, label=TEST["label"], zorder=5)
+        if lone:
+            ax.set_xlim(xs[0] - 0.5 * span, xs[0] + 0.5 * span)
         ax.set_ylabel(f"{label} [{unit}]")
         ax.grid(alpha=0.3)
         ax.tick_params(labelbottom=False)

@@ -111,3 +111,28 @@ def test_the_status_and_reason_of_identified_csv_reach_the_page(tmp_path):
     assert ("error: zeta (bench_ringdown_moving_block): rotor &lt;b&gt;file&lt;/b&gt; "
             "unreadable") in index
     assert "the best fit is at the search bound" in index
+
+
+def test_a_one_point_series_is_drawn_around_its_point_with_the_model(monkeypatch):
+    # one response record: no sweep to draw a curve along; the axis was ±0.01 Hz around the
+    # point and the residuals sat at its edge (offset by 0.006 Hz), the model nowhere
+    from smartrotor.report import figures as fg
+
+    figs = []
+    monkeypatch.setattr(fg, "to_svg", lambda fig: figs.append(fig) or b"")
+    point = {"x": 45.0, "run_id": "one", "flap_amplitude_deg": 4.85,
+             "flap_amplitude_std_deg": 0.002,
+             "model": {"configured": {"flap_amplitude_deg": 4.80},
+                       "identified": {"flap_amplitude_deg": 4.83}}}
+    fg.series_figure(fg.SeriesPlot(title="one", swept="excitation_hz", rpm_fixed=900.0,
+                                   points=[point], quantities=[fg.QUANTITIES[0]]))
+    ax, axr = [a for a in figs[0].axes if a.get_label() != "secondary_xaxis"][:2]
+    lo, hi = ax.get_xlim()
+    assert lo < 45.0 - 0.5 and hi > 45.0 + 0.5
+    # every residual marker within 2 % of the axis width of its point
+    xs = [x for c in axr.containers for x in np.atleast_1d(c.lines[0].get_xdata())]
+    assert xs and all(abs(x - 45.0) < 0.02 * (hi - lo) for x in xs)
+    # the model at the point, both parameter sets, in the upper panel
+    models = sorted(float(v) for line in ax.lines if "at the point" in line.get_label()
+                    for v in line.get_ydata())
+    assert models == pytest.approx([4.80, 4.83])
