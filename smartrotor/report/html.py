@@ -42,14 +42,53 @@ def generated_time() -> str:
     return when.strftime("%Y-%m-%d %H:%M UTC")
 
 
+#: explicit bidi embeddings and overrides (LRE, RLE, LRO, RLO), closed by PDF (U+202C)
+_BIDI_EMBED = "\u202a\u202b\u202d\u202e"
+#: bidi isolates (LRI, RLI, FSI), closed by PDI (U+2069)
+_BIDI_ISOLATE = "\u2066\u2067\u2068"
+
+
+def close_bidi(text: str) -> str:
+    """Return ``text`` with every bidi embedding, override or isolate it opens closed at its end.
+
+    A run id or note holding U+202E (right-to-left override) would otherwise reverse the page's
+    own text after it, up to the end of the paragraph.  The characters stay as typed; the
+    terminators appended (PDI for each isolate, then PDF for each embedding or override) end
+    their effect with the text.  A terminator without an opener is ignored by the Unicode bidi
+    algorithm.
+
+    Parameters
+    ----------
+    text : str
+        Untrusted text.
+    """
+    isolates = sum(text.count(c) for c in _BIDI_ISOLATE)
+    embeds = sum(text.count(c) for c in _BIDI_EMBED)
+    if not isolates and not embeds:
+        return text
+    return text + "\u2069" * isolates + "\u202c" * embeds
+
+
+def _finalize(value: Any) -> Any:
+    """Every ``{{ ... }}`` of the templates: plain text gets its bidi controls closed."""
+    if isinstance(value, str) and not isinstance(value, Markup):
+        return close_bidi(value)
+    return value
+
+
 def environment() -> jinja2.Environment:
-    """Return the jinja2 environment (package templates, autoescape on, strict undefined)."""
+    """Return the jinja2 environment (package templates, autoescape on, strict undefined).
+
+    Every text a template prints is escaped and has its bidi controls closed
+    (:func:`close_bidi`).
+    """
     env = jinja2.Environment(
         loader=jinja2.PackageLoader("smartrotor", "data/templates"),
         autoescape=True,
         undefined=jinja2.StrictUndefined,
         trim_blocks=True,
         lstrip_blocks=True,
+        finalize=_finalize,
     )
     env.filters["num"] = format_number
     env.filters["interval"] = format_interval
@@ -188,5 +227,5 @@ def identified_view(row: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
-__all__ = ["STATUS_WORDS", "SYMBOLS", "data_uri", "environment", "format_interval", "format_number",
-           "identified_view", "short_sha"]
+__all__ = ["STATUS_WORDS", "SYMBOLS", "close_bidi", "data_uri", "environment", "format_interval",
+           "format_number", "identified_view", "short_sha"]

@@ -29,7 +29,8 @@ _PROBE = """JSON.stringify({
   links: Array.from(document.querySelectorAll('a[href]')).map(a => ({
            raw: a.getAttribute('href'), href: a.href})),
   ids: Array.from(document.querySelectorAll('[id]')).map(e => e.id),
-  title: document.title})"""
+  title: document.title,
+  width: document.documentElement.scrollWidth, viewport: window.innerWidth})"""
 
 
 def find_chromium() -> str | None:
@@ -139,7 +140,8 @@ def inspect_page(browser: Browser, path: Path, timeout: float = 60.0) -> dict[st
     -------
     dict
         ``console`` (error messages and exceptions), ``failed`` (resources that failed to
-        load), ``images``, ``links``, ``ids``, ``title``, ``loaded`` (the load event fired).
+        load), ``images``, ``links``, ``ids``, ``title``, ``width`` (of the laid-out page) and
+        ``viewport`` [CSS px], ``loaded`` (the load event fired).
     """
     target = browser.send("Target.createTarget", {"url": "about:blank"})["targetId"]
     session = browser.send("Target.attachToTarget", {"targetId": target,

@@ -102,3 +102,25 @@ def test_the_check_sees_a_broken_page(browser, tmp_path):
     for expected in ("console: boom", "image not rendered: gone", "broken link: nope.csv",
                      "link to a missing id: #nowhere", "ERR_FILE_NOT_FOUND"):
         assert expected in found, found
+
+
+def test_long_unbroken_text_stays_within_the_window(browser, tmp_path):
+    # a 400-character word (series, notes, description) widened the page beyond the window
+    import csv
+
+    from smartrotor.report.campaign import write_campaign_page
+
+    long = "L" * 400
+    processed = tmp_path / "processed" / "demo"
+    processed.mkdir(parents=True)
+    rows = [{"run_id": f"r{i}", "series": "s" + long, "rpm": 300 * (i + 1), "excitation_hz": 15,
+             "flap_amplitude_deg": 8 - i, "flap_phase_deg": -10, "status": "ok",
+             "quality_flags": "", "notes": "n" + long} for i in range(3)]
+    with open(processed / "test_points.csv", "w", newline="", encoding="utf8") as handle:
+        w = csv.DictWriter(handle, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    page = tmp_path / "reports" / "demo.html"
+    write_campaign_page(processed, page)
+    result = inspect_page(browser, page)
+    assert result["width"] <= result["viewport"], (result["width"], result["viewport"])

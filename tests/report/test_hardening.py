@@ -8,6 +8,7 @@ names.
 import csv
 import html
 import re
+from html.parser import HTMLParser
 
 import numpy as np
 import pytest
@@ -136,3 +137,47 @@ def test_a_one_point_series_is_drawn_around_its_point_with_the_model(monkeypatch
     models = sorted(float(v) for line in ax.lines if "at the point" in line.get_label()
                     for v in line.get_ydata())
     assert models == pytest.approx([4.80, 4.83])
+
+
+class _Bidi(HTMLParser):
+    """Each text run and attribute value of a page, and whether its bidi controls are closed."""
+
+    OPEN = {"\u202a": "e", "\u202b": "e", "\u202d": "e", "\u202e": "e",
+            "\u2066": "i", "\u2067": "i", "\u2068": "i"}
+
+    def __init__(self, text):
+        super().__init__(convert_charrefs=True)
+        self.open_runs = []
+        self.feed(text)
+
+    def _check(self, data):
+        stack = []
+        for ch in data:
+            if ch in self.OPEN:
+                stack.append(self.OPEN[ch])
+            elif ch == "\u2069" and "i" in stack:      # PDI: closes up to its isolate
+                while stack.pop() != "i":
+                    pass
+            elif ch == "\u202c" and stack and stack[-1] == "e":
+                stack.pop()
+        if stack:
+            self.open_runs.append(data)
+
+    def handle_starttag(self, tag, attrs):
+        for _, v in attrs:
+            self._check(v or "")
+
+    def handle_data(self, data):
+        self._check(data)
+
+
+def test_a_right_to_left_override_in_a_field_does_not_reverse_the_page(tmp_path):
+    # U+202E in a series name reversed the page's own text after it ("(3 points, against ...")
+    rlo = "s\u202eeires\u2067x"
+    processed = _campaign(tmp_path, series=rlo, run_ids=("r\u202e0", "r1", "r2"))
+    page = tmp_path / "reports" / "demo.html"
+    write_campaign_page(processed, page)
+    text = page.read_text(encoding="utf8")
+    assert rlo in text                                   # shown as typed
+    assert _Bidi(text).open_runs == []
+
