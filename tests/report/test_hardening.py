@@ -181,3 +181,17 @@ def test_a_right_to_left_override_in_a_field_does_not_reverse_the_page(tmp_path)
     assert rlo in text                                   # shown as typed
     assert _Bidi(text).open_runs == []
 
+
+
+def test_a_campaign_of_ring_downs_only_does_not_miss_model_curves(tmp_path):
+    # no response record: there are no curves to miss; the page said model_curves.csv was
+    # missing and showed an empty point table
+    processed = tmp_path / "processed" / "demo"
+    _write(processed / "ringdowns.csv", [{"run_id": "rd1", "series": "bench", "test": "ringdown",
+                                          "status": "failed", "error": "no free decay"}])
+    page = tmp_path / "reports" / "demo.html"
+    write_campaign_page(processed, page)
+    text = page.read_text(encoding="utf8")
+    assert "model_curves.csv</code> for this campaign" not in text
+    assert "No response test point in this campaign." in text
+    assert "flap amplitude." in text and "amplitude ." not in text
