@@ -229,7 +229,8 @@ def _ringdown_rows(rows: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
         out.append({
             "run_id": r.get("run_id"), "series": r.get("series") or "",
             "status": r.get("status") or "", "error": r.get("error") or "",
-            "notes": r.get("notes") or "",
+            "notes": r.get("notes") or "", "flags": r.get("quality_flags") or "",
+            "exclusion": r.get("exclusion_reason") or "" if r.get("status") == "ok" else "",
             "frequency_hz": csv_number(r, "frequency_hz"), "zeta": z,
             "zeta_low": z - 1.96 * sd if z is not None and sd is not None else None,
             "zeta_high": z + 1.96 * sd if z is not None and sd is not None else None,
@@ -334,6 +335,7 @@ def write_campaign_page(processed: str | Path, html_path: str | Path,
     ringdown_csv = read_csv(folder / "ringdowns.csv")
     ringdowns = _ringdown_rows(ringdown_csv)
     for i, rd in enumerate(ringdowns):
+        rd["flag_list"] = _flags(summaries.get(str(rd["run_id"])), rd["flags"])
         rd["figure"], rd["figure_error"] = None, ""
         if rd["status"] != "ok":
             continue

@@ -195,3 +195,17 @@ def test_a_campaign_of_ring_downs_only_does_not_miss_model_curves(tmp_path):
     assert "model_curves.csv</code> for this campaign" not in text
     assert "No response test point in this campaign." in text
     assert "flap amplitude." in text and "amplitude ." not in text
+
+
+def test_ring_down_quality_flags_are_in_the_ring_down_table(tmp_path):
+    # an analysed ring-down with a non-fatal quality flag: only failed ring-downs showed flags
+    processed = tmp_path / "processed" / "demo"
+    _write(processed / "ringdowns.csv", [{"run_id": "rd1", "series": "bench", "test": "ringdown",
+                                          "status": "ok", "zeta_moving_block": "0.2",
+                                          "quality_flags": "clipping", "error": "",
+                                          "exclusion_reason": "spread <b>too</b> large"}])
+    page = tmp_path / "reports" / "demo.html"
+    write_campaign_page(processed, page)
+    table = page.read_text(encoding="utf8").split('id="ringdowns"')[1].split("</table>")[0]
+    assert '<span class="flag">clipping</span>' in table
+    assert "spread &lt;b&gt;too&lt;/b&gt; large" in table
