@@ -23,6 +23,7 @@ import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
+from urllib.parse import quote
 
 import numpy as np
 
@@ -110,7 +111,12 @@ def _campaign_info(campaign_dir: Path | None, name: str) -> dict[str, Any]:
 
 
 def _rel(target: Path, page_dir: Path) -> str:
-    return Path(os.path.relpath(target.resolve(), page_dir.resolve())).as_posix()
+    """Return the relative URL of ``target`` from the page's folder, percent-encoded.
+
+    A ``#``, ``%``, ``?`` or space in a folder name is part of the path, not a fragment, an
+    escape or a query.
+    """
+    return quote(Path(os.path.relpath(target.resolve(), page_dir.resolve())).as_posix())
 
 
 class _Figures:

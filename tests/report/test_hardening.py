@@ -9,6 +9,7 @@ import csv
 import html
 import re
 from html.parser import HTMLParser
+from urllib.parse import unquote
 
 import numpy as np
 import pytest
@@ -209,3 +210,20 @@ def test_ring_down_quality_flags_are_in_the_ring_down_table(tmp_path):
     table = page.read_text(encoding="utf8").split('id="ringdowns"')[1].split("</table>")[0]
     assert '<span class="flag">clipping</span>' in table
     assert "spread &lt;b&gt;too&lt;/b&gt; large" in table
+
+
+def test_links_to_the_outputs_survive_a_folder_name_with_url_characters(tmp_path):
+    # a processed folder under "out #1 %?": the links were written as paths, so '#' started a
+    # fragment and '%' an escape — links to files that do not exist
+    from urllib.parse import urlsplit
+
+    processed = _campaign(tmp_path / "out #1 %?")
+    page = tmp_path / "reports" / "demo.html"
+    write_campaign_page(processed, page)
+    hrefs = re.findall(r'href="([^"#][^"]*)"', page.read_text(encoding="utf8"))
+    files = [h for h in hrefs if h.endswith(".csv")]
+    assert files
+    for href in files:
+        url = urlsplit(html.unescape(href))
+        assert not url.fragment and not url.query, href
+        assert (page.parent / unquote(url.path)).is_file(), href
