@@ -48,6 +48,8 @@ def _problems(result, path):
         out.append("load event never fired")
     out += [f"image not rendered: {i['alt'] or i['src']}" for i in result["images"]
             if not i["ok"]]
+    if result.get("width", 0) > result.get("viewport", 0):   # wide tables scroll, text wraps
+        out.append(f"page wider than the window: {result['width']} > {result['viewport']} px")
     ids = set(result["ids"])
     for link in result["links"]:
         url = urlparse(link["href"])
