@@ -69,8 +69,8 @@ def _problems(result, path):
 
 
 def test_generated_pages_load_cleanly(browser, built_report):
-    _, pages, _ = built_report
-    pages = list(pages) + _repo_pages()
+    _, built, _ = built_report
+    pages = list(built) + _repo_pages()
     problems = {}
     for page in pages:
         result = inspect_page(browser, page)
@@ -78,8 +78,13 @@ def test_generated_pages_load_cleanly(browser, built_report):
         found = _problems(result, page)
         if found:
             problems[page.name] = found
-        if page.name != "index.html":
+        if page.name == "index.html":
+            continue
+        if page in built:      # the test campaigns have all three kinds of figure
             assert len(result["images"]) >= 3, page      # series, ring-down, spectra
+        else:                  # any campaign: a figure for every analysed record (a spectrum)
+            text = page.read_text(encoding="utf8")
+            assert result["images"] or "No analysed record." in text, page
     assert problems == {}
 
 
