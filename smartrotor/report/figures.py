@@ -5,13 +5,15 @@ Nothing here computes physics or reads files: the figures plot what the pipeline
 from the HDF5 records.  SVG text is kept as text (``svg.fonttype = none``) and the files carry no
 date, so the same inputs give the same bytes.  Text that comes from the campaign (titles: series
 names, run ids) is drawn literally (``parse_math=False``): a ``$`` in a series name is neither
-mathtext nor an error.
+mathtext nor an error; and characters XML cannot hold (control characters) are replaced
+(:func:`plain`), so the SVG stays readable.
 """
 
 from __future__ import annotations
 
 import io
 import math
+import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -47,6 +49,22 @@ def _plt():
                          "font.family": ["DejaVu Sans", "sans-serif"],
                          "svg.hashsalt": "smartrotor"})
     return plt
+
+
+#: characters XML 1.0 does not allow (C0 controls but tab, newline and return; U+FFFE, U+FFFF;
+#: lone surrogates): one of them in an SVG text makes the whole figure unreadable
+_NOT_XML = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\ufffe\uffff\ud800-\udfff]")
+
+
+def plain(text: Any) -> str:
+    """Return campaign text as a figure may draw it: characters XML cannot hold become U+FFFD.
+
+    Parameters
+    ----------
+    text : Any
+        A title or label from the campaign (series, run id).
+    """
+    return _NOT_XML.sub("\ufffd", str(text))
 
 
 def to_svg(fig: Any) -> bytes:
@@ -201,7 +219,7 @@ def series_figure(plot: SeriesPlot) -> bytes:
             top.set_xlabel(f"per rev at {plot.rpm_fixed:.0f} rpm")
         if i == 0:
             ax.legend(loc="best", framealpha=0.85)
-    fig.suptitle(plot.title, fontsize=10, parse_math=False)
+    fig.suptitle(plain(plot.title), fontsize=10, parse_math=False)
     return to_svg(fig)
 
 
@@ -268,12 +286,12 @@ def ringdown_figure(p: RingdownPlot) -> bytes:
                 label="viscous + Coulomb fit")
         ax.set_yscale("log")
         ax.legend(loc="upper right", framealpha=0.85)
-        ax.text(0.03, 0.05, p.coulomb_text, transform=ax.transAxes, fontsize=8,
+        ax.text(0.03, 0.05, plain(p.coulomb_text), transform=ax.transAxes, fontsize=8,
                 parse_math=False)
     else:
         import textwrap
 
-        ax.text(0.5, 0.5, textwrap.fill(p.coulomb_text or "no Coulomb-envelope fit", 36),
+        ax.text(0.5, 0.5, textwrap.fill(plain(p.coulomb_text or "no Coulomb-envelope fit"), 36),
                 ha="center", va="center", transform=ax.transAxes, fontsize=8, parse_math=False)
         ax.set_xticks([])
         ax.set_yticks([])
@@ -282,7 +300,7 @@ def ringdown_figure(p: RingdownPlot) -> bytes:
     ax.set_title("Coulomb envelope")
     for a in axes:
         a.grid(alpha=0.3)
-    fig.suptitle(p.title, fontsize=10, parse_math=False)
+    fig.suptitle(plain(p.title), fontsize=10, parse_math=False)
     return to_svg(fig)
 
 
@@ -327,9 +345,9 @@ def spectrum_figure(title: str, freq_hz: np.ndarray, amp_deg: np.ndarray,
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel("flap amplitude [deg]")
     ax.grid(alpha=0.3)
-    ax.set_title(title, parse_math=False)
+    ax.set_title(plain(title), parse_math=False)
     return to_svg(fig)
 
 
-__all__ = ["QUANTITIES", "RingdownPlot", "SeriesPlot", "ringdown_figure", "series_figure",
-           "spectrum_figure", "to_svg", "wrap_deg"]
+__all__ = ["QUANTITIES", "RingdownPlot", "SeriesPlot", "plain", "ringdown_figure",
+           "series_figure", "spectrum_figure", "to_svg", "wrap_deg"]

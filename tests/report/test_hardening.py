@@ -227,3 +227,16 @@ def test_links_to_the_outputs_survive_a_folder_name_with_url_characters(tmp_path
         url = urlsplit(html.unescape(href))
         assert not url.fragment and not url.query, href
         assert (page.parent / unquote(url.path)).is_file(), href
+
+
+def test_control_characters_in_a_series_name_leave_the_figure_readable(tmp_path):
+    # "\x1b" or "\x0c" from a run-sheet cell went into the SVG text as it is: not well-formed
+    # XML, so the browser showed a broken image
+    from xml.dom import minidom
+
+    series = "esc\x1b ff\x0c nul\x00 end"
+    processed = _campaign(tmp_path, series=series)
+    write_campaign_page(processed, tmp_path / "reports" / "demo.html")
+    svg = (tmp_path / "reports" / "figures" / "demo" / "series-1.svg").read_bytes()
+    minidom.parseString(svg)                           # well-formed
+    assert "esc\ufffd ff\ufffd nul\ufffd end" in _svg_text(svg)
