@@ -8,7 +8,8 @@ identified ζ (and a μ row without an interval) and model curves.
 campaign's identity) and campaign.yaml's ``name`` (ignored, with a warning), description,
 generator, series, notes, a file name, a mapped channel name (its quality-flag message), a
 failed record's error, a rotor file with markup in its name, description and notes, and the
-identified parameters' method.
+identified parameters' method.  The markup includes template syntax, mathtext (``$\\frac$``
+breaks matplotlib), ``</svg>`` and a right-to-left override.
 """
 
 import csv
@@ -33,7 +34,8 @@ from smartrotor.report.index import campaign_summary, write_index
 from smartrotor.rig.campaign import make_rig_campaign
 
 #: markup that must never reach a page unescaped
-MARKUP = ['<script>alert(1)</script>', '"><img src=x onerror=alert(1)>', "&amp;raw&", "'q'"]
+MARKUP = ['<script>alert(1)</script>', '"><img src=x onerror=alert(1)>', "&amp;raw&", "'q'",
+          "{{ 7*7 }}", r"$\frac$", "javascript:alert(1)", "</svg>", "\u202eRTL"]
 XSS = "".join(MARKUP)
 #: the hostile folder name (no '/' or '#'; '<', '>', quotes and '&' are legal on Linux)
 HOSTILE_FOLDER = "camp<b>\"&'x"
@@ -98,7 +100,7 @@ def _hostile(root: Path) -> list[dict]:
                           'note: "<script>alert(2)</script>&amp;"')
     (raw / "rotor.yaml").write_text(rotor, encoding="utf8")
     text = (raw / "campaign.yaml").read_text(encoding="utf8")
-    text = re.sub(r"^name: .*$", f"name: '{XSS.replace(chr(39), chr(39) * 2)}'", text,
+    text = re.sub(r"^name: .*$", lambda _: f"name: '{XSS.replace(chr(39), chr(39) * 2)}'", text,
                   flags=re.M)
     text = re.sub(r"^generator: .*$", 'generator: "<script>alert(3)</script>"', text, flags=re.M)
     text = text.replace("description: >-\n", f"description: >-\n  {XSS}\n")
