@@ -23,6 +23,7 @@ import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
+from urllib.parse import quote
 
 import numpy as np
 
@@ -110,7 +111,12 @@ def _campaign_info(campaign_dir: Path | None, name: str) -> dict[str, Any]:
 
 
 def _rel(target: Path, page_dir: Path) -> str:
-    return Path(os.path.relpath(target.resolve(), page_dir.resolve())).as_posix()
+    """Return the relative URL of ``target`` from the page's folder, percent-encoded.
+
+    A ``#``, ``%``, ``?`` or space in a folder name is part of the path, not a fragment, an
+    escape or a query.
+    """
+    return quote(Path(os.path.relpath(target.resolve(), page_dir.resolve())).as_posix())
 
 
 class _Figures:
@@ -199,8 +205,9 @@ def _series_plots(test_points: Sequence[Mapping[str, Any]],
             if x is not None:
                 points.append(p)
         points.sort(key=lambda p: p["x"])
-        rpm_fixed = info["rpm_fixed"] if info else (
-            float(np.median([csv_number(r, "rpm") or 0.0 for r in rows]))
+        rpm_fixed = info["rpm_fixed"] if info and info["rpm_fixed"] is not None else (
+            float(np.median([csv_number(r, "measured_rpm") or csv_number(r, "rpm") or 0.0
+                             for r in rows]))
             if swept == "excitation_hz" else None)
         plots.append(fg.SeriesPlot(title=f"{name}: {series or '(no series)'}", swept=swept,
                                    rpm_fixed=rpm_fixed,
@@ -228,7 +235,8 @@ def _ringdown_rows(rows: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
         out.append({
             "run_id": r.get("run_id"), "series": r.get("series") or "",
             "status": r.get("status") or "", "error": r.get("error") or "",
-            "notes": r.get("notes") or "",
+            "notes": r.get("notes") or "", "flags": r.get("quality_flags") or "",
+            "exclusion": r.get("exclusion_reason") or "" if r.get("status") == "ok" else "",
             "frequency_hz": csv_number(r, "frequency_hz"), "zeta": z,
             "zeta_low": z - 1.96 * sd if z is not None and sd is not None else None,
             "zeta_high": z + 1.96 * sd if z is not None and sd is not None else None,
@@ -333,6 +341,7 @@ def write_campaign_page(processed: str | Path, html_path: str | Path,
     ringdown_csv = read_csv(folder / "ringdowns.csv")
     ringdowns = _ringdown_rows(ringdown_csv)
     for i, rd in enumerate(ringdowns):
+        rd["flag_list"] = _flags(summaries.get(str(rd["run_id"])), rd["flags"])
         rd["figure"], rd["figure_error"] = None, ""
         if rd["status"] != "ok":
             continue

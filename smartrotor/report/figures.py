@@ -3,13 +3,17 @@
 Nothing here computes physics or reads files: the figures plot what the pipeline wrote
 (``model_curves.csv``, ``test_points.csv``) and what :mod:`smartrotor.report.records` recomputed
 from the HDF5 records.  SVG text is kept as text (``svg.fonttype = none``) and the files carry no
-date, so the same inputs give the same bytes.
+date, so the same inputs give the same bytes.  Text that comes from the campaign (titles: series
+names, run ids) is drawn literally (``parse_math=False``): a ``$`` in a series name is neither
+mathtext nor an error; and characters XML cannot hold (control characters) are replaced
+(:func:`plain`), so the SVG stays readable.
 """
 
 from __future__ import annotations
 
 import io
 import math
+import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -45,6 +49,22 @@ def _plt():
                          "font.family": ["DejaVu Sans", "sans-serif"],
                          "svg.hashsalt": "smartrotor"})
     return plt
+
+
+#: characters XML 1.0 does not allow (C0 controls but tab, newline and return; U+FFFE, U+FFFF;
+#: lone surrogates): one of them in an SVG text makes the whole figure unreadable
+_NOT_XML = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\ufffe\uffff\ud800-\udfff]")
+
+
+def plain(text: Any) -> str:
+    """Return campaign text as a figure may draw it: characters XML cannot hold become U+FFFD.
+
+    Parameters
+    ----------
+    text : Any
+        A title or label from the campaign (series, run id).
+    """
+    return _NOT_XML.sub("\ufffd", str(text))
 
 
 def to_svg(fig: Any) -> bytes:
@@ -123,6 +143,12 @@ def series_figure(plot: SeriesPlot) -> bytes:
     fig = plt.figure(figsize=(4.1 * ncol, 3.9 * nrow), layout="constrained")
     grid = fig.add_gridspec(2 * nrow, ncol, height_ratios=[3, 1.25] * nrow)
     xs = np.array([p["x"] for p in plot.points], dtype=float)
+    # one point, or all at the same x: an axis of its own width around it (matplotlib would
+    # make one of ±0.01 around the point, and the residuals' side-by-side offset its width)
+    span = float(np.ptp(xs)) if xs.size > 1 else 0.0
+    lone = span <= 0.0 and xs.size > 0
+    if lone:
+        span = max(0.1 * abs(float(xs[0])), 1.0)
     for i, (key, label, unit, std_key, kind) in enumerate(plot.quantities):
         r, c = divmod(i, ncol)
         ax = fig.add_subplot(grid[2 * r, c])
@@ -136,6 +162,13 @@ def series_figure(plot: SeriesPlot) -> bytes:
                     y = np.where(np.isfinite(cur[key]), y, np.nan)
                 ax.plot(cur["x"], y, color=style["color"], ls=style["ls"], lw=1.5,
                         label=style["label"])
+            else:   # no curve (one point, no model_curves.csv): the model at each test point
+                at = [(p["x"], p["model"].get(name, {}).get(key)) for p in plot.points]
+                at = [(x, v) for x, v in at if v is not None and np.isfinite(v)]
+                if at:
+                    ax.plot([x for x, _ in at], [v for _, v in at], ls="none",
+                            marker="_" if name == "configured" else "x", ms=14, mew=2,
+                            color=style["color"], label=style["label"] + " (at the point)")
             res, err = [], []
             for p in plot.points:
                 model = p["model"].get(name, {}).get(key)
@@ -151,8 +184,7 @@ def series_figure(plot: SeriesPlot) -> bytes:
                 else:
                     err.append(2 * s if kind == "phase" else 200.0 * s / abs(model))
             if np.isfinite(res).any():   # the two models side by side at each point
-                dx = 0.006 * (np.ptp(xs) if xs.size > 1 else 1.0) * (-1 if name == "configured"
-                                                                     else 1)
+                dx = 0.006 * span * (-1 if name == "configured" else 1)
                 axr.errorbar(xs + dx, res, yerr=np.nan_to_num(np.asarray(err), nan=0.0), fmt="o",
                              ms=4, color=style["color"], mfc="white" if name == "identified"
                              else style["color"], capsize=2, lw=1)
@@ -168,6 +200,8 @@ def series_figure(plot: SeriesPlot) -> bytes:
                 meas = ref_at + wrap_deg(meas - ref_at)
         ax.errorbar(xs, meas, yerr=2 * std, fmt="o", ms=4.5, color=TEST["color"], capsize=2.5,
                     lw=1, label=TEST["label"], zorder=5)
+        if lone:
+            ax.set_xlim(xs[0] - 0.5 * span, xs[0] + 0.5 * span)
         ax.set_ylabel(f"{label} [{unit}]")
         ax.grid(alpha=0.3)
         ax.tick_params(labelbottom=False)
@@ -185,7 +219,7 @@ def series_figure(plot: SeriesPlot) -> bytes:
             top.set_xlabel(f"per rev at {plot.rpm_fixed:.0f} rpm")
         if i == 0:
             ax.legend(loc="best", framealpha=0.85)
-    fig.suptitle(plot.title, fontsize=10)
+    fig.suptitle(plain(plot.title), fontsize=10, parse_math=False)
     return to_svg(fig)
 
 
@@ -252,12 +286,13 @@ def ringdown_figure(p: RingdownPlot) -> bytes:
                 label="viscous + Coulomb fit")
         ax.set_yscale("log")
         ax.legend(loc="upper right", framealpha=0.85)
-        ax.text(0.03, 0.05, p.coulomb_text, transform=ax.transAxes, fontsize=8)
+        ax.text(0.03, 0.05, plain(p.coulomb_text), transform=ax.transAxes, fontsize=8,
+                parse_math=False)
     else:
         import textwrap
 
-        ax.text(0.5, 0.5, textwrap.fill(p.coulomb_text or "no Coulomb-envelope fit", 36),
-                ha="center", va="center", transform=ax.transAxes, fontsize=8)
+        ax.text(0.5, 0.5, textwrap.fill(plain(p.coulomb_text or "no Coulomb-envelope fit"), 36),
+                ha="center", va="center", transform=ax.transAxes, fontsize=8, parse_math=False)
         ax.set_xticks([])
         ax.set_yticks([])
     ax.set_xlabel("time [ms]")
@@ -265,7 +300,7 @@ def ringdown_figure(p: RingdownPlot) -> bytes:
     ax.set_title("Coulomb envelope")
     for a in axes:
         a.grid(alpha=0.3)
-    fig.suptitle(p.title, fontsize=10)
+    fig.suptitle(plain(p.title), fontsize=10, parse_math=False)
     return to_svg(fig)
 
 
@@ -310,9 +345,9 @@ def spectrum_figure(title: str, freq_hz: np.ndarray, amp_deg: np.ndarray,
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel("flap amplitude [deg]")
     ax.grid(alpha=0.3)
-    ax.set_title(title)
+    ax.set_title(plain(title), parse_math=False)
     return to_svg(fig)
 
 
-__all__ = ["QUANTITIES", "RingdownPlot", "SeriesPlot", "ringdown_figure", "series_figure",
-           "spectrum_figure", "to_svg", "wrap_deg"]
+__all__ = ["QUANTITIES", "RingdownPlot", "SeriesPlot", "plain", "ringdown_figure",
+           "series_figure", "spectrum_figure", "to_svg", "wrap_deg"]

@@ -48,6 +48,8 @@ def _problems(result, path):
         out.append("load event never fired")
     out += [f"image not rendered: {i['alt'] or i['src']}" for i in result["images"]
             if not i["ok"]]
+    if result.get("width", 0) > result.get("viewport", 0):   # wide tables scroll, text wraps
+        out.append(f"page wider than the window: {result['width']} > {result['viewport']} px")
     ids = set(result["ids"])
     for link in result["links"]:
         url = urlparse(link["href"])
@@ -67,8 +69,8 @@ def _problems(result, path):
 
 
 def test_generated_pages_load_cleanly(browser, built_report):
-    _, pages, _ = built_report
-    pages = list(pages) + _repo_pages()
+    _, built, _ = built_report
+    pages = list(built) + _repo_pages()
     problems = {}
     for page in pages:
         result = inspect_page(browser, page)
@@ -76,8 +78,13 @@ def test_generated_pages_load_cleanly(browser, built_report):
         found = _problems(result, page)
         if found:
             problems[page.name] = found
-        if page.name != "index.html":
+        if page.name == "index.html":
+            continue
+        if page in built:      # the test campaigns have all three kinds of figure
             assert len(result["images"]) >= 3, page      # series, ring-down, spectra
+        else:                  # any campaign: a figure for every analysed record (a spectrum)
+            text = page.read_text(encoding="utf8")
+            assert result["images"] or "No analysed record." in text, page
     assert problems == {}
 
 
@@ -102,3 +109,25 @@ def test_the_check_sees_a_broken_page(browser, tmp_path):
     for expected in ("console: boom", "image not rendered: gone", "broken link: nope.csv",
                      "link to a missing id: #nowhere", "ERR_FILE_NOT_FOUND"):
         assert expected in found, found
+
+
+def test_long_unbroken_text_stays_within_the_window(browser, tmp_path):
+    # a 400-character word (series, notes, description) widened the page beyond the window
+    import csv
+
+    from smartrotor.report.campaign import write_campaign_page
+
+    long = "L" * 400
+    processed = tmp_path / "processed" / "demo"
+    processed.mkdir(parents=True)
+    rows = [{"run_id": f"r{i}", "series": "s" + long, "rpm": 300 * (i + 1), "excitation_hz": 15,
+             "flap_amplitude_deg": 8 - i, "flap_phase_deg": -10, "status": "ok",
+             "quality_flags": "", "notes": "n" + long} for i in range(3)]
+    with open(processed / "test_points.csv", "w", newline="", encoding="utf8") as handle:
+        w = csv.DictWriter(handle, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    page = tmp_path / "reports" / "demo.html"
+    write_campaign_page(processed, page)
+    result = inspect_page(browser, page)
+    assert result["width"] <= result["viewport"], (result["width"], result["viewport"])
