@@ -13,9 +13,10 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
     parser = subparsers.add_parser(
         "check",
         help="validate a campaign folder (campaign.yaml, run sheet, records) without processing",
-        description="List every problem of a campaign folder: the campaign.yaml and run-sheet "
-        "schemas, record files (inside the folder, present, readable), mapped channels, sample "
-        "rates and time bases, units and calibrations (monotonic over the ADC range). Exit "
+        description="List every problem of a campaign folder: its name, the campaign.yaml and "
+        "run-sheet schemas, the rotor it names, record files (inside the folder, present, "
+        "readable), mapped channels, sample rates and time bases, units and calibrations "
+        "(monotonic over the ADC range). Exit "
         "status 2 when any problem is found (warnings too, unless --warnings-ok).",
     )
     parser.add_argument("folder", help="campaign folder, e.g. data/raw/my-campaign")
@@ -27,9 +28,9 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
 
 def run(args: argparse.Namespace) -> dict[str, Any]:
     """Check the folder; the result carries ``_exit_status`` 2 when a problem is found."""
-    from smartrotor.records.check import check_campaign
+    from smartrotor.pipeline.campaigns import campaign_problems
 
-    problems = check_campaign(args.folder)
+    problems = campaign_problems(args.folder)
     fatal = [p for p in problems if p.fatal]
     failing = fatal if args.warnings_ok else problems
     listing: list[Any] = [p.as_dict() for p in problems] if args.json else \

@@ -18,7 +18,6 @@ warning when it differs, see :func:`smartrotor.records.campaign.load_campaign`).
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -28,20 +27,24 @@ from smartrotor.errors import ConfigError, SmartrotorError
 from smartrotor.fileio import write_json
 from smartrotor.records.campaign import (
     CAMPAIGN_FILE,
+    NAME_PATTERN,
+    RESERVED,
     RUNSHEET_FILE,
     CampaignConfig,
     CampaignError,
     Problem,
+    folder_name_problems,
     load_campaign,
+    read_yaml,
+    repeated_rows,
     resolve_record_file,
     runsheet_problems,
+    valid_name,
 )
 
-#: a campaign folder name, a run id: letters, digits, ``.``, ``_``, ``-`` (first alphanumeric)
-NAME_PATTERN = r"[A-Za-z0-9][A-Za-z0-9._-]*"
-_NAME = re.compile(rf"^{NAME_PATTERN}$")
-#: names that would collide with the report's own files
-RESERVED = frozenset({"index"})
+__all__ = ["NAME_PATTERN", "RESERVED", "CampaignEntry", "Layout", "campaign_entry",
+           "campaign_problems", "campaign_table", "record_input", "rotor_file", "rotor_input",
+           "rotor_problems", "usable_name", "valid_name", "write_status"]
 
 
 @dataclass(frozen=True)
@@ -185,9 +188,13 @@ class CampaignEntry:
                 "problems": [p.as_dict() for p in self.problems]}
 
 
-def valid_name(name: str) -> bool:
-    """Tell whether ``name`` is a usable campaign folder name or run id (:data:`NAME_PATTERN`)."""
-    return bool(_NAME.match(name))
+def usable_name(name: str) -> bool:
+    """Tell whether a folder name can be a campaign's identity (valid, not reserved).
+
+    A folder with any other name is a failed campaign that gets no job: its problem is listed
+    by the index and the summary from :func:`campaign_entry` directly.
+    """
+    return valid_name(name) and name not in RESERVED
 
 
 def campaign_entry(folder: str | Path) -> CampaignEntry:
@@ -199,12 +206,19 @@ def campaign_entry(folder: str | Path) -> CampaignEntry:
         A folder under ``data/raw/``.
     """
     folder = Path(folder)
+    try:
+        return _campaign_entry(folder)
+    except Exception as exc:  # a bug must not stop the other campaigns; it is reported
+        why = f"internal error reading the campaign ({type(exc).__name__}: {exc})"
+        return CampaignEntry(folder.name, folder, False,
+                             (Problem(str(folder), None, None, why),))
+
+
+def _campaign_entry(folder: Path) -> CampaignEntry:
     name = folder.name
-    if not valid_name(name) or name in RESERVED:
-        why = (f"folder name {name!r} is reserved" if name in RESERVED else
-               f"folder name {name!r} is not usable: letters, digits, '.', '_', '-' only, "
-               "starting with a letter or digit")
-        return CampaignEntry(name, folder, False, (Problem(str(folder), None, None, why),))
+    named = folder_name_problems(folder)
+    if named:
+        return CampaignEntry(name, folder, False, tuple(named))
     problems: list[Problem] = []
     config = None
     try:
@@ -214,6 +228,8 @@ def campaign_entry(folder: str | Path) -> CampaignEntry:
         problems += exc.problems
     except SmartrotorError as exc:
         problems.append(Problem(str(folder / CAMPAIGN_FILE), None, None, str(exc)))
+    if config is not None:
+        problems += rotor_problems(config)
     lines, sheet = runsheet_problems(folder)
     structural = [p for p in sheet if p.line in (None, 1) and p.fatal]   # not a table
     problems += structural
@@ -221,10 +237,11 @@ def campaign_entry(folder: str | Path) -> CampaignEntry:
     warnings = [p for p in problems if not p.fatal]
     if fatal or config is None:
         return CampaignEntry(name, folder, False, tuple(fatal + warnings), {}, config)
+    repeated = {line for line, _, _ in repeated_rows(lines)}
     runs: dict[str, dict[str, Any]] = {}
-    for _, row in lines:
+    for line, row in lines:
         run_id = row.get("run_id")
-        if isinstance(run_id, str) and valid_name(run_id) and run_id not in runs:
+        if isinstance(run_id, str) and valid_name(run_id) and line not in repeated:
             runs[run_id] = row
     return CampaignEntry(name, folder, True, tuple(warnings), runs, config)
 
@@ -277,6 +294,71 @@ def rotor_file(campaign: CampaignConfig) -> Path:
     path = Path(spec)
     return path if path.is_absolute() or not (campaign.folder / path).exists() \
         else campaign.folder / path
+
+
+def rotor_problems(campaign: CampaignConfig) -> list[Problem]:
+    """Problems of the rotor a campaign names (``[]``: a bundled name or a good rotor file).
+
+    A rotor file must be given relative to the campaign folder and lie inside it (symbolic
+    links resolved), like a record file; it must exist, be safe YAML
+    (:func:`smartrotor.records.campaign.read_yaml`) and load as a rotor configuration.
+
+    Parameters
+    ----------
+    campaign : CampaignConfig
+    """
+    from smartrotor.config import load_rotor
+
+    where = str(campaign.folder / CAMPAIGN_FILE)
+    spec = campaign.rotor
+    if spec in BUNDLED:
+        return []
+    try:
+        path = resolve_record_file(campaign.folder, spec, "rotor")
+    except ConfigError as exc:
+        message = str(exc).replace("rotor: file", "rotor file", 1)
+        return [Problem(where, None, "rotor", f"{message}; name a bundled rotor "
+                        f"({', '.join(BUNDLED)}) or a rotor YAML inside the campaign folder")]
+    if not path.is_file():
+        return [Problem(where, None, "rotor", f"rotor file {spec!r} not found in the campaign "
+                        f"folder (or name a bundled rotor: {', '.join(BUNDLED)})")]
+    try:
+        read_yaml(path)
+        load_rotor(path)
+    except CampaignError as exc:
+        return [Problem(where, None, "rotor", f"rotor file {spec!r}: {p.message}")
+                for p in exc.problems]
+    except SmartrotorError as exc:
+        return [Problem(where, None, "rotor", f"rotor file {spec!r}: {exc}")]
+    return []
+
+
+def campaign_problems(folder: str | Path) -> list[Problem]:
+    """Every problem of a campaign folder, as ``smartrotor check`` lists them.
+
+    :func:`smartrotor.records.check.check_campaign` (folder name, campaign file, run sheet,
+    records), with the problems of the rotor the campaign names (:func:`rotor_problems`; the
+    records package knows no rotors) after those of the campaign file.
+
+    Parameters
+    ----------
+    folder : path
+        A campaign folder.
+    """
+    from smartrotor.records.check import check_campaign
+
+    folder = Path(folder)
+    problems = check_campaign(folder)
+    try:
+        config = load_campaign(folder)
+    except SmartrotorError:
+        return problems
+    rotor = rotor_problems(config)
+    where = str(folder / CAMPAIGN_FILE)
+    n = 0
+    while n < len(problems) and problems[n].file in (where, str(folder.resolve())):
+        n += 1
+    return problems[:n] + rotor + problems[n:]
 
 
 def rotor_input(entry: CampaignEntry) -> list[str]:

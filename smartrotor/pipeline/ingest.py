@@ -25,8 +25,10 @@ from smartrotor.records.campaign import (
     CampaignConfig,
     list_runs,
     load_campaign,
-    read_runsheet_rows,
+    read_runsheet_lines,
+    repeated_rows,
     resolve_record_file,
+    valid_name,
     validate_row,
 )
 from smartrotor.records.record import Record
@@ -506,22 +508,29 @@ def aggregate_campaign(
     from smartrotor.signal.damping import zeta_scatter
 
     folder = Path(campaign_dir)
-    rows = read_runsheet_rows(folder / RUNSHEET_FILE) if (folder / RUNSHEET_FILE).is_file() else []
-    seen: set[str] = set()
+    lines = read_runsheet_lines(folder / RUNSHEET_FILE) \
+        if (folder / RUNSHEET_FILE).is_file() else []
+    repeated = {i: (key, message) for i, key, message in repeated_rows(lines)}
     tp, rd = [], []
-    for i, row in enumerate(rows, start=2):
+    for i, row in lines:
         run_id = str(row.get("run_id") or "")
         out = {c: row.get(c) for c in RUNSHEET_COLUMNS}
         codes: list[str] = []
         summary = None
-        if not run_id or run_id in seen:
+        bad = None
+        if i in repeated:   # a later row of a run id or record file: never another's numbers
+            key, message = repeated[i]
+            bad = (f"duplicate_{key}", message)
+        elif not valid_name(run_id):
+            bad = ("bad_run_id", f"run_id {run_id!r} is empty or not usable (letters, digits, "
+                   "'.', '_', '-')")
+        if bad is not None:
             out["status"] = "failed"
-            out["error"] = f"{RUNSHEET_FILE} line {i}: run_id {run_id!r} empty or not unique"
+            out["error"] = f"{folder / RUNSHEET_FILE} line {i}: {bad[1]}"
             out["usable_for_identification"] = False
-            out["exclusion_reason"] = "duplicate_run_id"
-            codes.append("duplicate_run_id")
+            out["exclusion_reason"] = bad[0]
+            codes.append(bad[0])
         else:
-            seen.add(run_id)
             path = Path(records_dir) / f"{run_id}.json"
             if path.is_file():
                 summary = json.loads(path.read_text(encoding="utf8"))

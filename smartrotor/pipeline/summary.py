@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from smartrotor.fileio import csv_number, read_csv
-from smartrotor.pipeline.campaigns import Layout
+from smartrotor.pipeline.campaigns import Layout, campaign_entry, usable_name
 
 _SYMBOL = {"zeta": "ζ", "mu_no_bearing": "μ (no bearing)", "mu_bearing": "μ (bearing)"}
 
@@ -68,6 +68,11 @@ def campaign_results(layout: Layout, names: list[str]) -> list[CampaignResult]:
     out = []
     for name in names:
         status_path = layout.status(name)
+        if not usable_name(name):      # no job, no status file: its problem is its name
+            entry = campaign_entry(layout.campaign(name))
+            out.append(CampaignResult(name, False, [_problem_text(p.as_dict())
+                                                    for p in entry.problems if p.fatal]))
+            continue
         if not status_path.is_file():
             out.append(CampaignResult(name, False, ["not processed (the run was interrupted?)"]))
             continue

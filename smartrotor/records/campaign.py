@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import csv
 import json
+import math
+import posixpath
 import re
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -32,6 +34,17 @@ RUNSHEET_COLUMNS = ("run_id", "file", "test", "series", "rpm", "excitation_hz", 
 OPTIONAL_COLUMNS = ("sample_rate_hz", "pressure_mbar")
 _NUMERIC = ("rpm", "excitation_hz", "voltage_rms", "ac_bias", "collective_deg", "sample_rate_hz",
             "pressure_mbar")
+#: a campaign folder name, a run id: letters, digits, ``.``, ``_``, ``-`` (first alphanumeric)
+NAME_PATTERN = r"[A-Za-z0-9][A-Za-z0-9._-]*"
+_NAME = re.compile(rf"^{NAME_PATTERN}$")
+#: folder names that would collide with the pipeline's own files (``reports/index.html``,
+#: ``data/processed/logs/``, ``data/processed/identified_parameters.csv``)
+RESERVED = frozenset({"index", "logs", "identified_parameters.csv"})
+#: most YAML nodes ``campaign.yaml`` may expand to, every use of an alias counted (a bomb of
+#: nested aliases is refused before it is built)
+MAX_YAML_NODES = 100_000
+#: longest message of one problem [characters] (a schema message quotes the offending value)
+MAX_MESSAGE = 400
 
 
 @dataclass(frozen=True)
@@ -58,6 +71,10 @@ class Problem:
     message: str
     fatal: bool = True
 
+    def __post_init__(self) -> None:
+        if len(self.message) > MAX_MESSAGE:
+            object.__setattr__(self, "message", self.message[:MAX_MESSAGE - 5] + " ...")
+
     def __str__(self) -> str:
         where = self.file + (f" line {self.line}" if self.line is not None else "")
         key = f": {self.key!r}" if self.key else ""
@@ -67,6 +84,29 @@ class Problem:
         """Plain mapping (for JSON)."""
         return {"file": self.file, "line": self.line, "key": self.key, "message": self.message,
                 "fatal": self.fatal}
+
+
+def valid_name(name: str) -> bool:
+    """Tell whether ``name`` is a usable campaign folder name or run id (:data:`NAME_PATTERN`)."""
+    return bool(_NAME.match(name))
+
+
+def folder_name_problems(folder: str | Path) -> list[Problem]:
+    """Return the problem of a folder's name if the pipeline cannot use it (else ``[]``).
+
+    The folder name is the campaign's identity and part of every output path: letters, digits,
+    ``.``, ``_``, ``-`` (starting with a letter or digit), and none of :data:`RESERVED`.
+    """
+    folder = Path(folder)
+    name = folder.name
+    if name in RESERVED:
+        why = f"folder name {name!r} is reserved (the pipeline's own files use it)"
+    elif not valid_name(name):
+        why = (f"folder name {name!r} is not usable: letters, digits, '.', '_', '-' only, "
+               "starting with a letter or digit (rename the folder)")
+    else:
+        return []
+    return [Problem(str(folder), None, None, why)]
 
 
 class CampaignError(ConfigError):
@@ -107,8 +147,12 @@ def schema_problems(instance: Any, schema_name: str, file: str,
                     key=lambda e: [str(p) for p in e.absolute_path])
     out = []
     for err in errors:
-        key = "/".join(str(p) for p in err.absolute_path) or "(top level)"
-        out.append(Problem(file, line, key, err.message))
+        key = "/".join(str(p) for p in err.absolute_path)
+        if err.validator == "required":      # name the property that is missing
+            missing = re.match(r"^'([^']+)' is a required property", err.message)
+            if missing:
+                key = f"{key}/{missing.group(1)}" if key else missing.group(1)
+        out.append(Problem(file, line, key or "(top level)", err.message))
     return out
 
 
@@ -199,6 +243,121 @@ class CampaignConfig:
         return bool(self.data.get("synthetic", False))
 
 
+def _yaml_children(node: Any) -> list[Any]:
+    import yaml
+
+    if isinstance(node, yaml.SequenceNode):
+        return list(node.value)
+    if isinstance(node, yaml.MappingNode):
+        return [n for pair in node.value for n in pair]
+    return []
+
+
+def _yaml_graph_problems(root: Any, where: str) -> list[Problem]:
+    """Problems of a composed YAML document before it is built.
+
+    A recursive alias, more than :data:`MAX_YAML_NODES` nodes once the aliases are expanded
+    (an alias bomb), and a key given twice in one mapping (YAML would keep the last silently).
+    Iterative: any depth, any number of aliases, in time linear in the document.
+    """
+    import yaml
+
+    sizes: dict[int, int] = {}
+    on_path: set[int] = set()
+    stack: list[tuple[Any, bool]] = [(root, False)]
+    problems: list[Problem] = []
+    while stack:
+        node, done = stack.pop()
+        key = id(node)
+        children = _yaml_children(node)
+        if done:
+            on_path.discard(key)
+            sizes[key] = 1 + sum(sizes[id(c)] for c in children)
+            if sizes[key] > MAX_YAML_NODES:
+                return [Problem(where, None, None,
+                                f"more than {MAX_YAML_NODES} values once its aliases are "
+                                "expanded (an alias bomb?); write the values out")]
+            continue
+        if key in sizes:
+            continue
+        on_path.add(key)
+        stack.append((node, True))
+        if isinstance(node, yaml.MappingNode):
+            seen: dict[str, int] = {}
+            for k, _ in node.value:
+                if isinstance(k, yaml.ScalarNode) and k.tag != "tag:yaml.org,2002:merge":
+                    line = k.start_mark.line + 1
+                    if k.value in seen:
+                        problems.append(Problem(where, None, k.value,
+                                                f"key {k.value!r} given twice (lines "
+                                                f"{seen[k.value]} and {line}); YAML would "
+                                                "keep the last silently"))
+                    else:
+                        seen[k.value] = line
+        for child in children:
+            if id(child) in on_path:
+                return [Problem(where, None, None, "an alias refers to a value that contains "
+                                "it (a recursive structure)")]
+            if id(child) not in sizes:
+                stack.append((child, False))
+    return problems
+
+
+def _non_finite(data: Any) -> list[str]:
+    """Key paths of the non-finite numbers (``.nan``, ``.inf``) in a YAML document's data."""
+    out: list[str] = []
+    stack: list[tuple[str, Any]] = [("", data)]
+    while stack:
+        path, value = stack.pop()
+        if isinstance(value, float) and not math.isfinite(value):
+            out.append(path or "(top level)")
+        elif isinstance(value, dict):
+            stack += [(f"{path}/{k}" if path else str(k), v) for k, v in value.items()]
+        elif isinstance(value, list):
+            stack += [(f"{path}/{i}" if path else str(i), v) for i, v in enumerate(value)]
+    return sorted(out)
+
+
+def read_yaml(path: str | Path, where: str | None = None) -> Any:
+    """Read a YAML file safely: plain data only, bounded, keys unique.
+
+    ``!!python/...`` tags are refused (safe loading), and so are alias bombs, recursive
+    aliases, structures nested too deeply to read and keys given twice in one mapping.
+
+    Parameters
+    ----------
+    path : path
+        The file.
+    where : str, optional
+        The file as named in the problems (default ``str(path)``).
+
+    Raises
+    ------
+    CampaignError
+        Naming the file (and the key given twice), with the reason.
+    """
+    import yaml
+
+    where = where or str(path)
+    try:
+        text = Path(path).read_text(encoding="utf-8-sig")
+        root = yaml.compose(text, Loader=yaml.SafeLoader)
+        if root is None:
+            return None
+        problems = _yaml_graph_problems(root, where)
+        if problems:
+            raise CampaignError(problems)
+        return yaml.safe_load(text)
+    except (yaml.YAMLError, UnicodeDecodeError) as exc:
+        msg = " ".join(str(exc).split())
+        raise CampaignError([Problem(where, None, None, f"not valid YAML ({msg})")]) from exc
+    except RecursionError as exc:
+        raise CampaignError([Problem(where, None, None, "not readable: values nested too "
+                                     "deeply")]) from exc
+    except OSError as exc:
+        raise CampaignError([Problem(where, None, None, f"not readable ({exc})")]) from exc
+
+
 def load_campaign(folder: str | Path) -> CampaignConfig:
     """Read and validate ``<folder>/campaign.yaml``.
 
@@ -208,24 +367,22 @@ def load_campaign(folder: str | Path) -> CampaignConfig:
         (a :class:`~smartrotor.errors.ConfigError`) listing every problem, each naming the file
         and key: the file missing, not YAML, or each schema violation.
     """
-    import yaml
-
     folder = Path(folder)
     path = folder / CAMPAIGN_FILE
     where = str(path)
     if not path.is_file():
         raise CampaignError([Problem(where, None, None, "campaign file not found")])
-    try:
-        data = yaml.safe_load(path.read_text(encoding="utf8"))
-    except (yaml.YAMLError, UnicodeDecodeError) as exc:
-        msg = " ".join(str(exc).split())
-        raise CampaignError([Problem(where, None, None, f"not valid YAML ({msg})")]) from exc
+    data = read_yaml(path, where)
     if not isinstance(data, dict):
         raise CampaignError([Problem(where, None, None,
                                      "must be a mapping of keys to values")])
-    problems = schema_problems(data, "campaign", where)
+    problems = [Problem(where, None, key, "not a finite number") for key in _non_finite(data)]
+    problems += schema_problems(data, "campaign", where)
     channels = data.get("channels")
     if isinstance(channels, dict):
+        problems += [Problem(where, None, f"channels/{k}", f"channel name {k!r} is not text "
+                             "(quote it in campaign.yaml)") for k in channels
+                     if not isinstance(k, str) or not k.strip()]
         targets = list(channels.values())
         dupes = sorted({str(t) for t in targets if targets.count(t) > 1})
         if dupes:
@@ -299,9 +456,11 @@ def coerce_row(raw: dict[str, str]) -> dict[str, Any]:
                 row[key] = None
             else:
                 try:
-                    row[key] = float(text)
+                    number = float(text)
                 except ValueError:
-                    row[key] = text  # left as text: the schema names it
+                    number = None
+                # left as text (the schema names it): not a number, or nan / inf
+                row[key] = number if number is not None and math.isfinite(number) else text
         elif key == "bearing":
             flag = yes_no(text)
             row[key] = None if text == "" else (text if flag is None else flag)
@@ -317,9 +476,39 @@ def read_runsheet_lines(path: str | Path) -> list[tuple[int, dict[str, Any]]]:
 
     Blank lines and lines starting with ``#`` are skipped.
     """
+    out = []
+    for i, raw in _raw_lines(path):
+        if _blank(raw):
+            continue
+        row = coerce_row(raw)
+        extra = raw.get(None)  # type: ignore[call-overload]
+        if extra and any((c or "").strip() for c in extra):
+            row[EXTRA_CELLS] = len(extra)
+        out.append((i, row))
+    return out
+
+
+#: key of a typed row that had more cells than the header has columns (their number)
+EXTRA_CELLS = "_extra_cells"
+
+
+def _blank(raw: dict[Any, Any]) -> bool:
+    """Tell whether a CSV row has no text in any cell (``,,,,``: a spreadsheet's empty row)."""
+    for value in raw.values():
+        cells = value if isinstance(value, list) else [value]
+        if any((c or "").strip() for c in cells):
+            return False
+    return True
+
+
+def _raw_lines(path: str | Path) -> list[tuple[int, dict[Any, Any]]]:
+    """CSV rows (strings) of a run sheet with their line numbers; blank and ``#`` lines skipped.
+
+    A byte-order mark (a spreadsheet's "CSV UTF-8") is dropped.
+    """
     path = Path(path)
     try:
-        with open(path, newline="", encoding="utf8") as handle:
+        with open(path, newline="", encoding="utf-8-sig") as handle:
             text = handle.read()
     except (OSError, UnicodeDecodeError) as exc:
         raise ConfigError(f"{path}: run sheet not readable ({exc})") from exc
@@ -328,19 +517,22 @@ def read_runsheet_lines(path: str | Path) -> list[tuple[int, dict[str, Any]]]:
     if not numbered:
         return []
     reader = csv.DictReader([ln for _, ln in numbered])
-    out = []
-    for (i, _), raw in zip(numbered[1:], reader, strict=False):
-        out.append((i, coerce_row(raw)))
-    return out
+    return [(i, raw) for (i, _), raw in zip(numbered[1:], reader, strict=False)]
 
 
 def _header(path: Path) -> list[str]:
     """Column names of a run sheet (its first line that is neither blank nor a comment)."""
-    with open(path, newline="", encoding="utf8", errors="replace") as handle:
+    with open(path, newline="", encoding="utf-8-sig", errors="replace") as handle:
         for line in handle:
             if line.strip() and not line.lstrip().startswith("#"):
                 return [c.strip() for c in next(csv.reader([line]))]
     return []
+
+
+def record_key(file: Any) -> str:
+    """Return the record a run sheet's ``file`` names, spelled one way (to find repeats)."""
+    text = str(file or "").strip().replace("\\", "/")
+    return posixpath.normpath(text) if text else ""
 
 
 def read_runsheet_rows(path: str | Path) -> list[dict[str, Any]]:
@@ -350,7 +542,13 @@ def read_runsheet_rows(path: str | Path) -> list[dict[str, Any]]:
 
 def row_problems(row: dict[str, Any], file: str, line: int | None = None) -> list[Problem]:
     """Every schema problem of one typed run-sheet row (each naming its column)."""
+    cells = row.get(EXTRA_CELLS)
+    row = {k: v for k, v in row.items() if k != EXTRA_CELLS}
     problems = schema_problems(row, "runsheet", file, line)
+    if cells:
+        problems.append(Problem(file, line, None, f"{cells} cell(s) more than the header has "
+                                "columns (ignored; a comma in a cell needs quotes)",
+                                fatal=False))
     extra = [k for k in row if k is not None and k not in RUNSHEET_COLUMNS]
     for key in extra:
         problems.append(Problem(file, line, key, "unknown run-sheet column (ignored)",
@@ -387,30 +585,60 @@ def runsheet_problems(folder: str | Path) -> tuple[list[tuple[int, dict[str, Any
         lines = read_runsheet_lines(path)
     except ConfigError as exc:
         return [], [Problem(where, None, None, str(exc))]
+    header = _header(path)
     if not lines:
         return [], [Problem(where, None, None, "run sheet has no rows")]
-    missing = [c for c in load_schema("runsheet")["required"] if c not in _header(path)]
+    missing = [c for c in load_schema("runsheet")["required"] if c not in header]
     if missing:
+        hint = next((f"; its cells are separated by {name}, not commas"
+                     for sep, name in ((";", "semicolons"), ("\t", "tabs"))
+                     if len(header) == 1 and sep in header[0]), "")
         return [], [Problem(where, 1, ", ".join(missing),
-                            f"the header lacks the required column(s) {', '.join(missing)} "
-                            f"(columns: {', '.join(RUNSHEET_COLUMNS)}; see data/raw/README.md)")]
+                            f"the header lacks the required column(s) {', '.join(missing)}"
+                            f"{hint} (columns: {', '.join(RUNSHEET_COLUMNS)}; see "
+                            "data/raw/README.md)")]
+    twice = sorted({c for c in header if c and header.count(c) > 1})
+    if twice:
+        return [], [Problem(where, 1, ", ".join(twice),
+                            f"the header names the column(s) {', '.join(twice)} twice")]
     problems: list[Problem] = []
-    seen: dict[str, int] = {}
     for i, row in lines:
         problems += row_problems(row, where, i)
-        run_id = row.get("run_id")
-        if isinstance(run_id, str) and run_id:
-            if run_id in seen:
-                problems.append(Problem(where, i, "run_id", f"run_id {run_id!r} is not unique "
-                                        f"(also on line {seen[run_id]})"))
-            else:
-                seen[run_id] = i
         if isinstance(row.get("file"), str) and row["file"]:
             try:
                 resolve_record_file(folder, row["file"])
             except ConfigError as exc:
                 problems.append(Problem(where, i, "file", str(exc)))
-    return lines, problems
+    for i, key, message in repeated_rows(lines):
+        problems.append(Problem(where, i, key, message))
+    return lines, sorted(problems, key=lambda p: p.line or 0)
+
+
+def repeated_rows(lines: list[tuple[int, dict[str, Any]]]) -> list[tuple[int, str, str]]:
+    """Rows that repeat an earlier row's ``run_id`` or ``file``: ``(line, column, message)``.
+
+    Only the first row of a run id or record file is processed; a later one is a failed row
+    (one record never stands for two test points, two records never for one run).
+    """
+    out = []
+    ids: dict[str, int] = {}
+    files: dict[str, int] = {}
+    for i, row in lines:
+        run_id = row.get("run_id")
+        if isinstance(run_id, str) and run_id:
+            if run_id in ids:
+                out.append((i, "run_id", f"run_id {run_id!r} is not unique (also on line "
+                            f"{ids[run_id]})"))
+                continue
+            ids[run_id] = i
+        key = record_key(row.get("file"))
+        if key:
+            if key in files:
+                out.append((i, "file", f"file {row['file']!r} is also the record of line "
+                            f"{files[key]}: one record per row"))
+            else:
+                files[key] = i
+    return out
 
 
 def read_runsheet(folder: str | Path) -> list[dict[str, Any]]:

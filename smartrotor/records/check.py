@@ -3,9 +3,13 @@
 :func:`check_campaign` lists every problem it finds, each a :class:`Problem` naming the file,
 the run-sheet line and the key or channel:
 
-- ``campaign.yaml``: the schema (every violation), channels mapped twice, a ``name`` that
-  differs from the folder name (a warning: the folder name is the campaign's identity);
-- ``runsheet.csv``: the schema of every row, repeated ``run_id``, unknown columns (warning);
+- the folder name: usable as the campaign's identity (letters, digits, ``.``, ``_``, ``-``;
+  not reserved);
+- ``campaign.yaml``: safe YAML (no alias bomb, no key given twice, finite numbers), the schema
+  (every violation), channels mapped twice, a ``name`` that differs from the folder name (a
+  warning: the folder name is the campaign's identity);
+- ``runsheet.csv``: the header (required columns, none twice), the schema of every row
+  (finite numbers), repeated ``run_id`` or ``file``, unknown columns and extra cells (warnings);
 - every record: its file inside the campaign folder and present, readable by its reader, the
   mapped channels the test needs present, their rates equal (or resampled on request) and
   within 1 % of the run sheet's or campaign's ``sample_rate_hz``, regular time bases, units the
@@ -27,6 +31,7 @@ from smartrotor.records.campaign import (
     CampaignConfig,
     CampaignError,
     Problem,
+    folder_name_problems,
     load_campaign,
     resolve_record_file,
     runsheet_problems,
@@ -51,9 +56,9 @@ def check_campaign(folder: str | Path) -> list[Problem]:
         Fatal problems and warnings, in the order: campaign file, run sheet, records.
     """
     folder = Path(folder)
-    problems: list[Problem] = []
     if not folder.is_dir():
         return [Problem(str(folder), None, None, "campaign folder not found")]
+    problems: list[Problem] = folder_name_problems(folder.resolve())
     cfg: CampaignConfig | None = None
     try:
         cfg = load_campaign(folder)

@@ -108,3 +108,62 @@ def test_nothing_written_in_campaign_yaml_makes_the_table_raise(campaign, conten
     (campaign / "campaign.yaml").write_text(content)
     entry = campaign_entry(campaign)
     assert not entry.ok and entry.problems
+
+
+@pytest.mark.parametrize("spec,match", [
+    ("../../../../etc/passwd", "leaves the campaign"),
+    ("/etc/passwd.yaml", "absolute path"),
+    ("nothere.yaml", "not found"),
+    ("outside.yaml", "outside the campaign"),      # a symbolic link leaving the campaign
+    ("broken.yaml", "rotor file 'broken.yaml'"),   # not a rotor configuration
+])
+def test_a_rotor_file_outside_the_campaign_or_unreadable_fails_the_campaign(campaign, spec,
+                                                                             match):
+    (campaign / "outside.yaml").symlink_to(resolve_rotor_path("froude"))
+    (campaign / "broken.yaml").write_text("just: text\n")
+    path = campaign / "campaign.yaml"
+    path.write_text(path.read_text().replace("rotor: froude", f"rotor: {spec}"))
+    entry = campaign_entry(campaign)
+    assert not entry.ok and entry.runs == {}
+    problems = [p for p in entry.problems if p.key == "rotor"]
+    assert problems and match in problems[0].message and problems[0].file == str(path)
+    assert "root:" not in str(problems[0])                          # never a file's content
+    from smartrotor.pipeline.campaigns import campaign_problems
+
+    assert any(p.key == "rotor" and match in p.message for p in campaign_problems(campaign))
+
+
+def test_a_rotor_file_inside_the_campaign_is_accepted(campaign):
+    (campaign / "rotors").mkdir()
+    (campaign / "rotors" / "mine.yaml").write_text(resolve_rotor_path("froude").read_text())
+    path = campaign / "campaign.yaml"
+    path.write_text(path.read_text().replace("rotor: froude", "rotor: rotors/mine.yaml"))
+    assert campaign_entry(campaign).ok
+
+
+def test_a_record_named_twice_gets_one_job(campaign):
+    sheet = campaign / "runsheet.csv"
+    lines = sheet.read_text().splitlines()
+    lines.append(lines[1].replace("r900-4rev", "copy-of-a"))
+    sheet.write_text("\n".join(lines) + "\n")
+    entry = campaign_entry(campaign)
+    assert entry.ok and "copy-of-a" not in entry.runs and "r900-4rev" in entry.runs
+
+
+def test_the_table_never_raises_on_deep_yaml(campaign):
+    path = campaign / "campaign.yaml"
+    path.write_text(path.read_text() + "notes: " + "[" * 50000 + "]" * 50000 + "\n")
+    entry = campaign_entry(campaign)
+    assert not entry.ok and "nested too deeply" in str(entry.problems[0])
+
+
+def test_a_folder_name_no_output_path_can_carry_is_summarised(campaign, tmp_path):
+    """No job can write its status: the summary (and the index) read its problem directly."""
+    import shutil
+
+    raw = campaign.parent
+    shutil.copytree(campaign, raw / "with space")
+    layout = Layout(raw, tmp_path / "processed", tmp_path / "reports")
+    text, failed = run_summary(layout, [e.name for e in campaign_table(raw)])
+    assert failed and "FAILED campaign with space" in text and "not usable" in text
+    assert "not processed" not in text.split("FAILED campaign with space")[1]

@@ -88,3 +88,23 @@ def test_failed_and_duplicate_rows_still_reported(campaign, tmp_path):
     bad = [r for r in rows if r["status"] != "ok"]
     assert {r["run_id"] for r in bad} == {"r2000-10hz", "r900-4rev"}
     assert any("duplicate_run_id" in r["quality_flags"] for r in bad)
+
+
+def test_repeated_rows_fail_with_their_own_line_and_no_numbers(campaign, tmp_path):
+    """Comment and blank lines count: the error names the row's real line in the run sheet."""
+    p = campaign / "runsheet.csv"
+    lines = p.read_text().splitlines()
+    again = lines[1].replace("r900-4rev", "same-file", 1)
+    p.write_text("\n".join([lines[0], "# a comment", "", *lines[1:], again, lines[2]]) + "\n")
+    # a summary of the repeated file's run (written when it still had a job) is not used
+    process_run(campaign, "same-file", tmp_path / "same-file.h5", tmp_path / "same-file.json")
+    _all(campaign, tmp_path)
+    rows = list(csv.DictReader(open(tmp_path / "test_points.csv", newline="")))
+    by_line = {r["run_id"]: r for r in rows[3:]}
+    assert by_line["same-file"]["status"] == "failed"
+    assert "line 9" in by_line["same-file"]["error"] and "line 4" in by_line["same-file"]["error"]
+    assert by_line["same-file"]["flap_amplitude_deg"] == ""
+    assert "duplicate_file" in by_line["same-file"]["quality_flags"]
+    repeated = rows[-1]
+    assert repeated["status"] == "failed" and "line 10" in repeated["error"]
+    assert repeated["flap_amplitude_deg"] == ""

@@ -143,3 +143,123 @@ def test_resolve_record_file(campaign, tmp_path):
         with pytest.raises(ConfigError, match=match) as exc:
             cp.resolve_record_file(campaign, bad, "runsheet.csv line 7")
         assert "runsheet.csv line 7" in str(exc.value)
+
+
+def _yaml_problems(campaign, text):
+    (campaign / "campaign.yaml").write_text(text)
+    with pytest.raises(cp.CampaignError) as exc:
+        cp.load_campaign(campaign)
+    return exc.value.problems
+
+
+def test_yaml_alias_bomb_is_refused_before_it_is_built(campaign):
+    """Nine levels of nine aliases (9**9 values): one short problem, not a 300 MB message."""
+    bomb = 'a0: &a0 ["lol", "lol", "lol", "lol", "lol", "lol", "lol", "lol", "lol"]\n'
+    for i in range(1, 9):
+        bomb += f"a{i}: &a{i} [" + ", ".join([f"*a{i - 1}"] * 9) + "]\n"
+    text = (campaign / "campaign.yaml").read_text()
+    problems = _yaml_problems(campaign, bomb + text.replace("description:", "notes: *a8\n"
+                                                              "description:", 1))
+    assert len(problems) == 1 and "alias" in problems[0].message
+    assert len(str(problems[0])) < 500
+
+
+@pytest.mark.parametrize("edit,match", [
+    (lambda t: t.replace("description:", "notes: " + "[" * 20000 + "]" * 20000
+                         + "\ndescription:", 1), "nested too deeply"),
+    (lambda t: t.replace("description:", "notes: &r [1, *r]\ndescription:", 1), "recursive"),
+    (lambda t: t.replace("rotor: froude", "rotor: froude\nrotor: mach"), "given twice"),
+    (lambda t: t.replace("rotor: froude", "rotor: !!python/object/apply:os.getcwd []"),
+     "not valid YAML"),
+    (lambda t: t.replace("sample_rate_hz: 1000.0", "sample_rate_hz: .nan"), "finite"),
+    (lambda t: t.replace("sample_rate_hz: 1000.0", "sample_rate_hz: .inf"), "finite"),
+    (lambda t: t.replace("  Hall: flap", "  1: flap"), "not text"),
+    (lambda t: t.replace("  Hall: flap", "  ~: flap"), "not text"),
+])
+def test_campaign_yaml_that_yaml_reads_but_the_pipeline_must_not_trust(campaign, edit, match):
+    path = campaign / "campaign.yaml"
+    problems = _yaml_problems(campaign, edit(path.read_text()))
+    assert any(match in p.message for p in problems), [str(p) for p in problems]
+    assert all(p.file == str(path) for p in problems)
+
+
+def test_campaign_yaml_with_a_byte_order_mark_reads(campaign):
+    path = campaign / "campaign.yaml"
+    path.write_text("\ufeff" + path.read_text(), encoding="utf8")
+    assert cp.load_campaign(campaign).rotor == "froude"
+
+
+def _sheet(campaign):
+    path = campaign / "runsheet.csv"
+    lines = path.read_text().splitlines()
+    return path, lines[0], lines[1:]
+
+
+def test_runsheet_with_a_byte_order_mark_and_empty_spreadsheet_rows(campaign):
+    """Excel's "CSV UTF-8" starts with a BOM and may end rows of empty cells: both harmless."""
+    path, header, rows = _sheet(campaign)
+    blank = "," * (header.count(","))
+    path.write_text("\ufeff" + "\n".join([header, rows[0], blank, *rows[1:], blank, blank])
+                    + "\n", encoding="utf8")
+    lines, problems = cp.runsheet_problems(campaign)
+    assert problems == []
+    assert [i for i, _ in lines] == [2, 4, 5, 6, 7]
+    assert len(cp.read_runsheet(campaign)) == 5
+
+
+@pytest.mark.parametrize("value", ["nan", "inf", "-inf", "NaN"])
+def test_runsheet_non_finite_numbers_are_refused(campaign, value):
+    path, header, rows = _sheet(campaign)
+    cells = rows[0].split(",")
+    cells[header.split(",").index("voltage_rms")] = value
+    path.write_text("\n".join([header, ",".join(cells), *rows[1:]]) + "\n")
+    _, problems = cp.runsheet_problems(campaign)
+    assert [(p.line, p.key) for p in problems if p.fatal] == [(2, "voltage_rms")] * len(
+        [p for p in problems if p.fatal])
+    assert problems and value in problems[0].message
+
+
+def test_runsheet_header_problems_name_the_cause(campaign):
+    path, header, rows = _sheet(campaign)
+    path.write_text("\n".join([header + ",rpm", *(r + ",1" for r in rows)]) + "\n")
+    _, problems = cp.runsheet_problems(campaign)
+    assert [(p.line, p.key) for p in problems] == [(1, "rpm")] and "twice" in problems[0].message
+    path.write_text("\n".join(x.replace(",", ";") for x in [header, *rows]) + "\n")
+    _, problems = cp.runsheet_problems(campaign)
+    assert len(problems) == 1 and "semicolons" in problems[0].message
+
+
+def test_runsheet_repeated_file_and_extra_cells(campaign):
+    """A second row naming the same record would give one measurement to two test points."""
+    path, header, rows = _sheet(campaign)
+    again = rows[0].split(",", 1)[1]
+    path.write_text("\n".join([header, *rows, "copy," + again.replace("records/", "./records/"),
+                               rows[1] + ",stray,cells"]) + "\n")
+    lines, problems = cp.runsheet_problems(campaign)
+    fatal = [(p.line, p.key) for p in problems if p.fatal]
+    assert fatal == [(7, "file"), (8, "run_id")], [str(p) for p in problems]
+    assert "line 2" in next(p.message for p in problems if p.line == 7)
+    assert any(p.line == 8 and not p.fatal and "2 cell(s)" in p.message for p in problems)
+    assert cp.repeated_rows(lines) == [(7, "file", next(p.message for p in problems
+                                                          if p.line == 7)),
+                                       (8, "run_id", next(p.message for p in problems
+                                                          if p.line == 8 and p.fatal))]
+
+
+def test_missing_property_names_its_key(campaign):
+    path, header, rows = _sheet(campaign)
+    cols = header.split(",")
+    k = cols.index("bearing")
+    path.write_text("\n".join(",".join(c for j, c in enumerate(r.split(",")) if j != k)
+                              for r in [header, *rows]) + "\n")
+    _, problems = cp.runsheet_problems(campaign)
+    assert {p.key for p in problems} == {"bearing"}
+
+
+@pytest.mark.parametrize("name,ok", [("camp-1.b_c", True), ("with space", False),
+                                     ("ünïcode", False), ("-dash", False), ("index", False),
+                                     ("logs", False)])
+def test_folder_name_problems(tmp_path, name, ok):
+    problems = cp.folder_name_problems(tmp_path / name)
+    assert (problems == []) is ok
+    assert all(name in p.message and p.fatal for p in problems)

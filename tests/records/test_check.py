@@ -55,3 +55,18 @@ def test_warnings_ok_flag(campaign):
     _edit(campaign / "campaign.yaml", "name: camp", "name: renamed")
     assert main(["check", str(campaign)]) == 2
     assert main(["check", str(campaign), "--warnings-ok"]) == 0
+
+
+def test_a_folder_name_the_pipeline_cannot_use_is_a_problem(campaign, capsys):
+    renamed = campaign.rename(campaign.parent / "campaign ünï")
+    problems = check_campaign(renamed)
+    assert problems and problems[0].fatal and "not usable" in problems[0].message
+    assert main(["check", str(renamed)]) == 2
+    assert "campaign ünï" in capsys.readouterr().out
+
+
+def test_check_names_a_rotor_outside_the_campaign(campaign, capsys):
+    _edit(campaign / "campaign.yaml", "rotor: froude", "rotor: ../other/rotor.yaml")
+    assert main(["check", str(campaign)]) == 2
+    out = capsys.readouterr().out
+    assert "'rotor'" in out and "leaves the campaign" in out

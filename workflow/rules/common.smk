@@ -15,7 +15,12 @@ import json as _json
 from smartrotor.pipeline import campaigns as _campaigns
 
 LAYOUT = _campaigns.Layout(config["raw_dir"], config["processed_dir"], config["reports_dir"])
-CAMPAIGNS = {entry.name: entry for entry in _campaigns.campaign_table(LAYOUT.raw)}
+_TABLE = _campaigns.campaign_table(LAYOUT.raw)
+#: folders whose name can be a campaign's identity (a path of the outputs): each gets a status
+CAMPAIGNS = {entry.name: entry for entry in _TABLE if _campaigns.usable_name(entry.name)}
+#: folders with a name no output path can carry (spaces, unicode, reserved): failed campaigns
+#: without a job, their problems passed to the index as a param
+UNNAMED = [entry.as_dict() for entry in _TABLE if not _campaigns.usable_name(entry.name)]
 #: campaigns that parse: the ones the workflow ingests, identifies, predicts and reports
 OK = sorted(name for name, entry in CAMPAIGNS.items() if entry.ok)
 
@@ -41,9 +46,12 @@ def campaign_inputs(wildcards):
 
 def rotor_input(wildcards):
     """The rotor file of a campaign (so editing it reruns that campaign's model jobs)."""
-    return _campaigns.rotor_input(CAMPAIGNS[wildcards.campaign])
+    entry = CAMPAIGNS.get(wildcards.campaign)
+    return _campaigns.rotor_input(entry) if entry is not None else []
 
 
 def run_row(wildcards):
     """A run's run-sheet row, as JSON (a param: a changed row reruns only that record)."""
-    return _json.dumps(CAMPAIGNS[wildcards.campaign].runs[wildcards.run_id], sort_keys=True)
+    entry = CAMPAIGNS.get(wildcards.campaign)
+    row = entry.runs.get(wildcards.run_id, {}) if entry is not None else {}
+    return _json.dumps(row, sort_keys=True)

@@ -24,7 +24,8 @@ rule check_campaign:
 
 rule ingest_record:
     input:
-        raw=lambda wc: _campaigns.record_input(CAMPAIGNS[wc.campaign], wc.run_id),
+        raw=lambda wc: (_campaigns.record_input(CAMPAIGNS[wc.campaign], wc.run_id)
+                        if wc.campaign in CAMPAIGNS else []),
         campaign=LAYOUT.campaign_file(C),
     output:
         h5=LAYOUT.record_h5(C, RUN),

@@ -48,6 +48,7 @@ rule report_index:
                           category="identified parameters"),
     params:
         campaigns=sorted(CAMPAIGNS),
+        unnamed=_json.dumps(UNNAMED, sort_keys=True),
         ok=OK,
         processed=str(LAYOUT.processed),
         reports=str(LAYOUT.reports),

@@ -21,8 +21,10 @@ raw = Path(sm.config["raw_dir"])
 rotors = [load_rotor(Path(path).stem) for path in sm.input.rotors]
 identified = gather_identified(sm.input.identified, sm.output.identified)
 campaigns = []
-for path in sm.input.status:
-    status = json.loads(Path(path).read_text(encoding="utf-8"))
+# the statuses of the campaigns, and of the folders whose name no output path can carry
+statuses = [json.loads(Path(path).read_text(encoding="utf-8")) for path in sm.input.status]
+statuses += json.loads(sm.params.unnamed)
+for status in sorted(statuses, key=lambda s: s["campaign"]):
     name = status["campaign"]
     if status["status"] == "ok":
         entry = {**campaign_summary(Path(sm.params.processed) / name, raw / name),
