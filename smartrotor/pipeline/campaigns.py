@@ -43,8 +43,8 @@ from smartrotor.records.campaign import (
 )
 
 __all__ = ["NAME_PATTERN", "RESERVED", "CampaignEntry", "Layout", "campaign_entry",
-           "campaign_problems", "campaign_table", "record_input", "rotor_file", "rotor_input",
-           "rotor_problems", "usable_name", "valid_name", "write_status"]
+           "campaign_problems", "campaign_table", "file_stamps", "record_input", "rotor_file",
+           "rotor_input", "rotor_problems", "usable_name", "valid_name", "write_status"]
 
 
 @dataclass(frozen=True)
@@ -278,6 +278,28 @@ def record_input(entry: CampaignEntry, run_id: str) -> list[str]:
     return [str(path)] if path.is_file() else []
 
 
+def file_stamps(paths: list[str | Path]) -> str:
+    """Size and modification time [ns] of each file, as one string (a job's param).
+
+    Snakemake's ``mtime`` trigger reruns a job only when an input is *newer* than its output;
+    a record replaced by a different file with an older time (``cp -p``, an unpacked archive)
+    would leave the old numbers standing.  As a param, any change of a file's size or time
+    reruns the job (and a missing file reads ``missing``).
+
+    Parameters
+    ----------
+    paths : list of path
+    """
+    out = []
+    for path in paths:
+        try:
+            st = Path(path).stat()
+            out.append(f"{path}:{st.st_size}:{st.st_mtime_ns}")
+        except OSError:
+            out.append(f"{path}:missing")
+    return ";".join(out)
+
+
 def rotor_file(campaign: CampaignConfig) -> Path:
     """File of the rotor a campaign names.
 
@@ -362,8 +384,17 @@ def campaign_problems(folder: str | Path) -> list[Problem]:
 
 
 def rotor_input(entry: CampaignEntry) -> list[str]:
-    """Return the rotor file of a campaign as a job input (``[]`` if it does not exist)."""
+    """Return the rotor file of a campaign as a job input.
+
+    ``[]`` if it does not exist or is not a bundled rotor or a file inside the campaign folder
+    (:func:`rotor_problems` fails such a campaign).
+    """
     if entry.config is None:
         return []
-    path = rotor_file(entry.config)
+    spec = entry.config.rotor
+    try:
+        path = resolve_rotor_path(spec) if spec in BUNDLED else \
+            resolve_record_file(entry.folder, spec)
+    except ConfigError:
+        return []
     return [str(path)] if path.is_file() else []

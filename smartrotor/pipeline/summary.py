@@ -55,6 +55,27 @@ def _problem_text(p: dict[str, Any]) -> str:
     return f"{where}{key}: {p.get('message', '')}"
 
 
+def record_outcomes(layout: Layout, name: str) -> tuple[int, list[tuple[str, str]]]:
+    """Count the records of a campaign's tables; list ``(run_id, reason)`` of the failed ones.
+
+    Parameters
+    ----------
+    layout : Layout
+    name : str
+        The campaign.
+    """
+    n = 0
+    failed = []
+    for table in (layout.test_points(name), layout.ringdowns(name)):
+        for row in read_csv(table):
+            n += 1
+            if (row.get("status") or "ok") != "ok":
+                reason = (row.get("error") or row.get("status") or "").strip()
+                failed.append((row.get("run_id") or "?", reason.splitlines()[0]
+                               if reason else "failed"))
+    return n, failed
+
+
 def campaign_results(layout: Layout, names: list[str]) -> list[CampaignResult]:
     """Read the outcome of each campaign in ``names`` from the processed outputs.
 
@@ -84,13 +105,7 @@ def campaign_results(layout: Layout, names: list[str]) -> list[CampaignResult]:
             continue
         res = CampaignResult(name, True, [_problem_text(p) for p in status.get("problems", [])],
                              synthetic=bool(status.get("synthetic")))
-        for table in (layout.test_points(name), layout.ringdowns(name)):
-            for row in read_csv(table):
-                res.records += 1
-                if (row.get("status") or "ok") != "ok":
-                    reason = (row.get("error") or row.get("status") or "").strip()
-                    res.failed.append((row.get("run_id") or "?", reason.splitlines()[0]
-                                       if reason else "failed"))
+        res.records, res.failed = record_outcomes(layout, name)
         res.identified = read_csv(layout.identified(name))
         out.append(res)
     return out

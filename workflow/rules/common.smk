@@ -55,3 +55,26 @@ def run_row(wildcards):
     entry = CAMPAIGNS.get(wildcards.campaign)
     row = entry.runs.get(wildcards.run_id, {}) if entry is not None else {}
     return _json.dumps(row, sort_keys=True)
+
+
+def record_stamp(wildcards):
+    """Size and time of a run's raw file and campaign.yaml (a param: a replaced file reruns)."""
+    entry = CAMPAIGNS.get(wildcards.campaign)
+    raw = _campaigns.record_input(entry, wildcards.run_id) if entry is not None else []
+    return _campaigns.file_stamps([*raw, LAYOUT.campaign_file(wildcards.campaign)])
+
+
+def campaign_stamp(wildcards):
+    """Size and time of campaign.yaml and the rotor file (a param, as above)."""
+    return _campaigns.file_stamps([LAYOUT.campaign_file(wildcards.campaign),
+                                   *rotor_input(wildcards)])
+
+
+def status_stamp(wildcards):
+    """Size and time of campaign.yaml, the run sheet and the rotor file (a param, as above)."""
+    return _campaigns.file_stamps([*campaign_inputs(wildcards), *rotor_input(wildcards)])
+
+
+def runsheet_stamp(wildcards):
+    """Size and time of the run sheet (a param, as above)."""
+    return _campaigns.file_stamps([LAYOUT.runsheet(wildcards.campaign)])

@@ -19,6 +19,7 @@ rule identify_campaign:
                           category="{campaign}"),
         points=LAYOUT.identification_points(C),
     params:
+        stamp=campaign_stamp,
         campaign_dir=lambda wc: str(LAYOUT.campaign(wc.campaign)),
         processed_dir=lambda wc: str(LAYOUT.out(wc.campaign)),
     log:

@@ -5,14 +5,21 @@
 # file is missing or leaves the campaign folder still gets its job (it has no raw input then)
 # and fails with that reason; when the file appears, the changed input reruns it.  The row is
 # a param, so editing one row reruns that record only; campaign.yaml is an input of every record.
+# The size and time of the raw file and campaign.yaml are a param too (``stamp``): a file
+# replaced by one with an *older* time (``cp -p``, an unpacked archive) is re-ingested, which
+# Snakemake's mtime trigger alone would not do.  The other rules carry the same stamp of the
+# raw files they read.
 
 
 rule check_campaign:
     localrule: True
     input:
         campaign_inputs,
+        rotor_input,
     output:
         LAYOUT.status(C),
+    params:
+        stamp=status_stamp,
     log:
         LAYOUT.log(C, "check"),
     resources:
@@ -32,6 +39,7 @@ rule ingest_record:
         summary=LAYOUT.record_summary(C, RUN),
     params:
         row=run_row,
+        stamp=record_stamp,
         campaign_dir=lambda wc: str(LAYOUT.campaign(wc.campaign)),
     log:
         LAYOUT.log(C, "ingest-" + RUN),

@@ -29,6 +29,7 @@ rule predict_campaign:
     output:
         report(LAYOUT.predictions(C), caption="../report/predictions.rst", category="{campaign}"),
     params:
+        stamp=campaign_stamp,
         campaign_dir=lambda wc: str(LAYOUT.campaign(wc.campaign)),
     log:
         LAYOUT.log(C, "predict"),
@@ -50,6 +51,7 @@ rule curves_campaign:
     output:
         report(LAYOUT.curves(C), caption="../report/model_curves.rst", category="{campaign}"),
     params:
+        stamp=campaign_stamp,
         campaign_dir=lambda wc: str(LAYOUT.campaign(wc.campaign)),
         n_points=50,
     log:

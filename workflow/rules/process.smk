@@ -14,6 +14,7 @@ rule process_campaign:
         ringdowns=report(LAYOUT.ringdowns(C), caption="../report/ringdowns_table.rst",
                          category="{campaign}"),
     params:
+        stamp=runsheet_stamp,
         campaign_dir=lambda wc: str(LAYOUT.campaign(wc.campaign)),
         records_dir=lambda wc: str(LAYOUT.out(wc.campaign) / "records"),
     log:

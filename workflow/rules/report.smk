@@ -23,6 +23,7 @@ rule report_campaign:
                        caption="../report/figures.rst", category="{campaign}",
                        labels={"figure": "{kind} {i}"}),
     params:
+        stamp=campaign_stamp,
         processed=lambda wc: str(LAYOUT.out(wc.campaign)),
         campaign_dir=lambda wc: str(LAYOUT.campaign(wc.campaign)),
     log:

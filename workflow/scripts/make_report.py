@@ -12,12 +12,15 @@ sys.path.insert(0, str(Path(snakemake.scriptdir)))  # noqa: F821 - injected by S
 from _log import log_line  # noqa: E402
 
 from smartrotor.config import load_rotor  # noqa: E402
+from smartrotor.pipeline.campaigns import Layout  # noqa: E402
 from smartrotor.pipeline.identify import gather_identified  # noqa: E402
+from smartrotor.pipeline.summary import record_outcomes  # noqa: E402
 from smartrotor.report.index import campaign_summary, write_index  # noqa: E402
 
 sm = snakemake  # noqa: F821
 reports = Path(sm.params.reports)
 raw = Path(sm.config["raw_dir"])
+layout = Layout(raw, sm.params.processed, reports)
 rotors = [load_rotor(Path(path).stem) for path in sm.input.rotors]
 identified = gather_identified(sm.input.identified, sm.output.identified)
 campaigns = []
@@ -29,6 +32,9 @@ for status in sorted(statuses, key=lambda s: s["campaign"]):
     if status["status"] == "ok":
         entry = {**campaign_summary(Path(sm.params.processed) / name, raw / name),
                  "href": f"{name}.html"}
+        # every failed record by name and reason (file, row), as in the console summary
+        entry["errors"] = [f"record {run_id or '(no run_id)'} failed: {reason}"
+                           for run_id, reason in record_outcomes(layout, name)[1]]
     else:
         problems = [p for p in status["problems"] if p["fatal"]]
         errors = [f"{p['file']}" + (f" line {p['line']}" if p.get("line") else "")
