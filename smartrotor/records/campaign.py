@@ -512,12 +512,17 @@ def _raw_lines(path: str | Path) -> list[tuple[int, dict[Any, Any]]]:
             text = handle.read()
     except (OSError, UnicodeDecodeError) as exc:
         raise ConfigError(f"{path}: run sheet not readable ({exc})") from exc
-    numbered = [(i, ln) for i, ln in enumerate(text.splitlines(), start=1)
+    numbered = [(i, ln) for i, ln in enumerate(text.splitlines(keepends=True), start=1)
                 if ln.strip() and not ln.lstrip().startswith("#")]
     if not numbered:
         return []
     reader = csv.DictReader([ln for _, ln in numbered])
-    return [(i, raw) for (i, _), raw in zip(numbered[1:], reader, strict=False)]
+    out = []
+    first = 1                 # a row's first line: the one after the previous row's last
+    for raw in reader:        # (a quoted cell may hold a line break: a row of two lines)
+        out.append((numbered[min(first, len(numbered) - 1)][0], raw))
+        first = reader.line_num
+    return out
 
 
 def _header(path: Path) -> list[str]:

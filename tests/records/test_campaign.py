@@ -263,3 +263,14 @@ def test_folder_name_problems(tmp_path, name, ok):
     problems = cp.folder_name_problems(tmp_path / name)
     assert (problems == []) is ok
     assert all(name in p.message and p.fatal for p in problems)
+
+
+def test_runsheet_line_numbers_after_a_cell_with_a_line_break(campaign):
+    """A spreadsheet cell with Alt-Enter is one quoted cell over two lines: later rows keep
+    their own line numbers."""
+    path, header, rows = _sheet(campaign)
+    first = rows[0].rsplit(",", 1)[0] + ',"two\nlines"'
+    path.write_text("\n".join([header, first, *rows[1:]]) + "\n")
+    lines = cp.read_runsheet_lines(path)
+    assert [i for i, _ in lines] == [2, 4, 5, 6, 7]
+    assert lines[0][1]["notes"] == "two\nlines"
