@@ -404,6 +404,10 @@ def load_campaign(folder: str | Path) -> CampaignConfig:
     return CampaignConfig(name=folder.name, folder=folder, data=data, warnings=tuple(warnings))
 
 
+#: characters a file the workflow tracks cannot contain (Snakemake: ``{wildcard}``, ``<pathvar>``)
+WORKFLOW_RESERVED = "{}<>"
+
+
 def resolve_record_file(campaign_folder: str | Path, file: str, where: str = "") -> Path:
     """Path of a run sheet's ``file`` inside its campaign folder.
 
@@ -422,7 +426,8 @@ def resolve_record_file(campaign_folder: str | Path, file: str, where: str = "")
     Raises
     ------
     ConfigError
-        Naming ``where`` and the file, if the path leaves the campaign folder.
+        Naming ``where`` and the file, if the path leaves the campaign folder or contains a
+        character of :data:`WORKFLOW_RESERVED`.
     """
     folder = Path(campaign_folder)
     prefix = f"{where}: " if where else ""
@@ -435,6 +440,11 @@ def resolve_record_file(campaign_folder: str | Path, file: str, where: str = "")
                           f"campaign folder {folder}")
     if ".." in rel.parts:
         raise ConfigError(f"{prefix}file {text!r} leaves the campaign folder ('..')")
+    marks = sorted(set(text) & set(WORKFLOW_RESERVED))
+    if marks:
+        raise ConfigError(f"{prefix}file {text!r} contains {' '.join(marks)}: the workflow "
+                          f"reads braces as wildcards and <name> as a path variable "
+                          f"(Snakemake), so it cannot track this file; rename it")
     base = folder.resolve()
     target = (folder / rel).resolve()
     if target != base and base not in target.parents:

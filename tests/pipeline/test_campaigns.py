@@ -116,6 +116,8 @@ def test_nothing_written_in_campaign_yaml_makes_the_table_raise(campaign, conten
     ("nothere.yaml", "not found"),
     ("outside.yaml", "outside the campaign"),      # a symbolic link leaving the campaign
     ("broken.yaml", "rotor file 'broken.yaml'"),   # not a rotor configuration
+    ("'rot <i>.yaml'", "path variable"),          # Snakemake would stop the whole run
+    ("'rot{x}.yaml'", "wildcards"),
 ])
 def test_a_rotor_file_outside_the_campaign_or_unreadable_fails_the_campaign(campaign, spec,
                                                                              match):

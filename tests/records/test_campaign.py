@@ -139,7 +139,8 @@ def test_resolve_record_file(campaign, tmp_path):
     (campaign / "records" / "out.csv").symlink_to(tmp_path)
     for bad, match in (("../x.csv", r"'\.\.'"), ("/etc/passwd.csv", "absolute"),
                        ("C:\\data\\x.csv", "absolute"), ("records/out.csv/x.csv", "outside"),
-                       ("", "empty")):
+                       ("", "empty"), ("records/a{run}.tdms", "wildcards"),
+                       ("records/a<i>.tdms", "path variable")):
         with pytest.raises(ConfigError, match=match) as exc:
             cp.resolve_record_file(campaign, bad, "runsheet.csv line 7")
         assert "runsheet.csv line 7" in str(exc.value)

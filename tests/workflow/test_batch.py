@@ -80,7 +80,13 @@ def project(tmp_path_factory):
     line = text.splitlines()[1]
     extra = [line.replace("p0,records/p0.tdms", "lost,records/not-there.tdms"),
              line.replace("p0,records/p0.tdms", "escape,../../../../etc/passwd.csv"),
-             line.replace("p0,records/p0.tdms", "other,../good-a/records/p1.lvm")]
+             line.replace("p0,records/p0.tdms", "other,../good-a/records/p1.lvm"),
+             # files whose names Snakemake would read as a wildcard or a path variable
+             line.replace("p0,records/p0.tdms", "brace,records/p{x}.tdms"),
+             line.replace("p0,records/p0.tdms", "angle,records/p<i>.tdms")]
+    for name in ("p{x}.tdms", "p<i>.tdms"):
+        shutil.copyfile(raw / "missing-file" / "records" / "p0.tdms",
+                        raw / "missing-file" / "records" / name)
     sheet.write_text(text + "\n".join(extra) + "\n", encoding="utf8")
     # an invalid campaign.yaml (two problems at once)
     small(raw / "bad-yaml", 4)
@@ -119,7 +125,8 @@ def test_bad_data_is_reported_and_the_good_campaigns_run(project):
     assert "bad-sheet" in index and "runsheet.csv" in index
     # no trace of another record's numbers in the failed rows
     points = {r["run_id"]: r for r in rows(proj / "data/processed/missing-file/test_points.csv")}
-    for run_id in ("lost", "escape", "other"):
+    assert "failed brace:" in out and "failed angle:" in out and "rename it" in out
+    for run_id in ("lost", "escape", "other", "brace", "angle"):
         assert points[run_id]["status"] == "failed"
         assert points[run_id]["flap_amplitude_deg"] == ""
     preds = {r["run_id"]: r for r in rows(proj / "data/processed/missing-file/predictions.csv")}
