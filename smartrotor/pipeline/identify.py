@@ -515,7 +515,18 @@ def fit_mu(rotor: Rotor, points: Sequence[TestPoint], bearing: bool,
     mu0 = rotor.friction.mu_bearing if bearing else rotor.friction.mu_no_bearing
     mu0 = min(max(mu0, mu_range[0]), mu_range[1])
     if not candidates:
-        fit.status, fit.reason = "no_data", _no_data_reason(points)
+        # usable points at 0 rpm only: measured, but the hinge carries no load there, so the
+        # amplitude does not depend on mu at all (d ln A/d ln mu = 0): not identifiable
+        at_rest = [p for p in points if p.exclusion.startswith("0 rpm")]
+        for p in at_rest:
+            p.sensitivity = 0.0
+        if at_rest:
+            fit.status = "not_identifiable"
+            fit.reason = (f"all {len(at_rest)} usable point(s) insensitive to mu: at 0 rpm the "
+                          "hinge carries no load (d ln A/d ln mu = 0)")
+            fit.details = (f"threshold {threshold:g}; left out: {'; '.join(excluded)}")
+        else:
+            fit.status, fit.reason = "no_data", _no_data_reason(points)
         return fit
 
     # 1. coarse mesh: Gauss-Newton from the configured value; if that finds no point that

@@ -139,6 +139,21 @@ def test_insensitive_only_campaign_is_not_identifiable(mach):
     assert "insensitive" in out["reason"] and "p0: insensitive" in out["details"]
 
 
+def test_campaign_with_points_at_rest_only_is_not_identifiable(mach):
+    # 0 rpm only: measured amplitudes, but no centrifugal load on the hinge, so no friction and
+    # d ln A/d ln mu = 0 exactly: the data say nothing on mu (not "no data")
+    rows = [{"run_id": f"z{i}", "status": "ok", "rpm": 0, "excitation_hz": hz, "voltage_rms": 95,
+             "ac_bias": 3, "bearing": "true", "flap_amplitude_deg": 3.0}
+            for i, hz in enumerate((10, 20))]
+    rows.append({"run_id": "bad", "status": "failed", "rpm": 1000, "excitation_hz": 10,
+                 "voltage_rms": 95, "ac_bias": 3, "bearing": "true", "error": "clipped"})
+    (out,) = identify_mu(mach, rows, "vacuum_chamber", "c")
+    assert out["status"] == "not_identifiable" and out["identifiable"] is False
+    assert math.isnan(out["value"]) and out["n"] == 0
+    assert "insensitive" in out["reason"] and "0 rpm" in out["reason"]
+    assert "z0: 0 rpm" in out["details"] and "bad: record failed" in out["details"]
+
+
 def test_unusable_points_never_enter_the_fit(froude):
     rows = _rows(froude, [dict(rpm=900, excitation_hz=15), dict(rpm=900, excitation_hz=30)],
                  0.05, voltage_rms=95)
