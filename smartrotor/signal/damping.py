@@ -876,16 +876,68 @@ def _decay_estimate(y: np.ndarray, sample_rate_hz: float, drive: np.ndarray | No
         f_d = zero_crossing_frequency(seg[:zc_end], sample_rate_hz,
                                       frequency_hz=win.frequency_hz)
     except InputError:
-        # a short decay (heavy damping, or a joint that sticks after a few half cycles): the
-        # crossings of the whole window, else the window's spectral estimate
+        # a short decay (heavy damping, or a joint that sticks after a few half cycles): fewer
+        # than three crossings well above the noise.  The crossings of the whole window include
+        # those of the noise at its end (ζ = 0.3 at 20 kHz: a quarter of the records came out
+        # 15-25 % high in frequency, ζ as much low); the least-squares damped cosine of the
+        # window weighs every sample by the decay's amplitude instead
         zc_end = seg.size
+        starts = [win.frequency_hz]
         try:
-            f_d = zero_crossing_frequency(seg, sample_rate_hz, frequency_hz=win.frequency_hz)
+            starts.append(zero_crossing_frequency(seg, sample_rate_hz,
+                                                  frequency_hz=win.frequency_hz))
         except InputError:
-            f_d = win.frequency_hz
+            pass
+        f_d = damped_cosine_frequency(seg, sample_rate_hz, starts)
     t_start = win.start / sample_rate_hz
     mb = moving_block(seg, sample_rate_hz, f_d, win.noise, t_offset_s=t_start)
     return win, seg, zc_end, f_d, mb
+
+
+def damped_cosine_frequency(seg: np.ndarray, sample_rate_hz: float,
+                            starts: list[float]) -> float:
+    """Damped frequency [Hz] of the least-squares damped cosine ``A e^{−σt} cos(2πft + φ)``.
+
+    The maximum-likelihood frequency of one decaying mode in white noise: amplitude and phase
+    are linear (solved for each trial), ``f`` and ``σ`` are fitted from every starting
+    frequency (and light, medium and heavy damping); the lowest residual wins.
+
+    Parameters
+    ----------
+    seg : numpy.ndarray
+        Offset-free decay samples [channel unit].
+    sample_rate_hz : float
+        Sample rate [Hz].
+    starts : list of float
+        Starting frequencies [Hz] (e.g. spectral and zero-crossing estimates).
+    """
+    from scipy.optimize import least_squares
+
+    seg = np.asarray(seg, dtype=float)
+    ts = np.arange(seg.size) / sample_rate_hz
+    nyquist = 0.5 * sample_rate_hz
+
+    def resid(p: np.ndarray) -> np.ndarray:
+        e = np.exp(-p[1] * ts)
+        basis = np.column_stack([e * np.cos(2 * np.pi * p[0] * ts),
+                                 e * np.sin(2 * np.pi * p[0] * ts)])
+        coef, *_ = np.linalg.lstsq(basis, seg, rcond=None)
+        return basis @ coef - seg
+
+    best_f, best_cost = float(starts[0]), np.inf
+    for f0 in starts:
+        if not (np.isfinite(f0) and 0 < f0 < nyquist):
+            continue
+        lo, hi = 0.5 * f0, min(2.0 * f0, nyquist)
+        for z0 in (0.05, 0.15, 0.3):
+            try:
+                sol = least_squares(resid, [f0, 2 * np.pi * f0 * z0],
+                                    bounds=([lo, 0.0], [hi, 4 * np.pi * f0]))
+            except (ValueError, np.linalg.LinAlgError):
+                continue
+            if sol.cost < best_cost:
+                best_f, best_cost = float(sol.x[0]), float(sol.cost)
+    return best_f
 
 
 def _decay_model(seg: np.ndarray, sample_rate_hz: float, frequency_hz: float, sigma: float,

@@ -78,6 +78,33 @@ def test_zeta_interval_uses_the_repeats_only_when_they_scatter_more_than_the_est
     assert none["status"] == "no_data" and math.isnan(none["value"])
 
 
+def test_heavily_damped_bench_ringdowns_are_not_thrown_by_the_noise_crossings():
+    # reference: the rig's bench eigenvalue, Mach rotor at a modal zeta of 0.3 (263.9 Hz, 20 kHz,
+    # 0.5 % noise): the decay is above ten times the noise for barely one period, and with the
+    # zero crossings of the whole window (noise included) these seeds gave 314-331 Hz and
+    # zeta 0.24-0.26.  One record's zeta scatters by 0.005 (30 records): 6 % is 3.5 sigma
+    from smartrotor.rig.signals import ringdown_signals
+    from smartrotor.signal.damping import ringdown
+
+    r = load_rotor("mach").with_values(**{"damping.actuator_modal_damping": 0.3})
+    fs = 20000.0
+    t = np.arange(int(0.1 * fs)) / fs
+    rd = ringdown_signals(r, t, voltage_rms=30, t_cut=0.03, rpm=0.0, environment="vacuum")
+    corrected = []
+    for seed in (100, 105, 111):
+        rng = np.random.default_rng(seed)
+        flap = np.radians(rd.flap_deg
+                          + 0.005 * np.ptp(rd.flap_deg) * rng.standard_normal(t.size))
+        drive = rd.drive_s1_V + 0.01 * rng.standard_normal(t.size)
+        res = ringdown(flap, fs, drive=drive, n_bootstrap=0)
+        assert res.frequency_hz == pytest.approx(rd.frequency_hz, rel=0.01)
+        assert res.zeta == pytest.approx(rd.zeta, rel=0.06)
+        b = ident._bootstrap((flap, drive, fs), 20, seed)
+        assert b.std < 0.01                    # one estimate's spread: 0.005 over 30 records
+        corrected.append(b.zeta - b.bias)
+    assert np.mean(corrected) == pytest.approx(rd.zeta, rel=0.03)
+
+
 # --- μ from forced responses ----------------------------------------------------------------
 
 def test_mu_is_recovered_from_model_amplitudes(froude):
