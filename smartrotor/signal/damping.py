@@ -899,8 +899,8 @@ def damped_cosine_frequency(seg: np.ndarray, sample_rate_hz: float,
     """Damped frequency [Hz] of the least-squares damped cosine ``A e^{−σt} cos(2πft + φ)``.
 
     The maximum-likelihood frequency of one decaying mode in white noise: amplitude and phase
-    are linear (solved for each trial), ``f`` and ``σ`` are fitted from every starting
-    frequency (and light, medium and heavy damping); the lowest residual wins.
+    are linear (solved for each trial); ``f`` and ``σ`` are fitted from the best of the
+    starting frequencies at light, medium and heavy damping (the lowest residual).
 
     Parameters
     ----------
@@ -924,20 +924,18 @@ def damped_cosine_frequency(seg: np.ndarray, sample_rate_hz: float,
         coef, *_ = np.linalg.lstsq(basis, seg, rcond=None)
         return basis @ coef - seg
 
-    best_f, best_cost = float(starts[0]), np.inf
-    for f0 in starts:
-        if not (np.isfinite(f0) and 0 < f0 < nyquist):
-            continue
-        lo, hi = 0.5 * f0, min(2.0 * f0, nyquist)
-        for z0 in (0.05, 0.15, 0.3):
-            try:
-                sol = least_squares(resid, [f0, 2 * np.pi * f0 * z0],
-                                    bounds=([lo, 0.0], [hi, 4 * np.pi * f0]))
-            except (ValueError, np.linalg.LinAlgError):
-                continue
-            if sol.cost < best_cost:
-                best_f, best_cost = float(sol.x[0]), float(sol.cost)
-    return best_f
+    trials = [(float(np.sum(resid(np.array([f0, 2 * np.pi * f0 * z0])) ** 2)), f0, z0)
+              for f0 in starts if np.isfinite(f0) and 0 < f0 < nyquist
+              for z0 in (0.05, 0.15, 0.3)]
+    if not trials:
+        return float(starts[0])
+    _, f0, z0 = min(trials)                 # the basin: the best start, then one fit from it
+    try:
+        sol = least_squares(resid, [f0, 2 * np.pi * f0 * z0],
+                            bounds=([0.5 * f0, 0.0], [min(2.0 * f0, nyquist), 4 * np.pi * f0]))
+    except (ValueError, np.linalg.LinAlgError):
+        return float(f0)
+    return float(sol.x[0])
 
 
 def _decay_model(seg: np.ndarray, sample_rate_hz: float, frequency_hz: float, sigma: float,
