@@ -111,6 +111,10 @@ def free_decay_window(
     if seg.size < 16:
         raise InputError("the drive is never cut: no free decay in the record")
     f0 = dominant_frequency(seg, sample_rate_hz, hann=False)
+    if not (np.isfinite(f0) and f0 * seg.size / sample_rate_hz >= 2.0):
+        # e.g. a rubbing joint that holds the response from the cut on
+        raise InputError(f"no oscillation after the drive is cut (dominant frequency {f0:.3g} "
+                         "Hz: fewer than two cycles in the record; a stuck joint?)")
     period = max(2, int(round(sample_rate_hz / f0)))
     env = _moving_max(np.abs(seg), period)
     if drive is not None and cut > 0:

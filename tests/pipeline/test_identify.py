@@ -258,6 +258,28 @@ def test_loaded_ringdown_with_too_few_cycles_says_so():
     assert points[0]["used"] is False
 
 
+def test_loaded_ringdown_held_from_the_cut_says_the_flap_does_not_swing():
+    # Mach hover, 1000 rpm with the bearing at mu 0.1, zeta 0.3: the friction holds the flap
+    # from the cut on (the rig's march); the record was reported as a frequency of -6e-06 Hz
+    # "too close to Nyquist for moving-block"
+    from smartrotor.rig.signals import ringdown_signals
+
+    r = load_rotor("mach").with_values(**{"friction.mu_bearing": 0.1,
+                                          "damping.actuator_modal_damping": 0.3})
+    fs = 10000.0
+    t = np.arange(int(0.4 * fs)) / fs
+    rd = ringdown_signals(r, t, voltage_rms=95, t_cut=0.1, rpm=1000, environment="hover",
+                          bearing=True)
+    rng = np.random.default_rng(0)
+    flap = np.radians(rd.flap_deg + 0.005 * np.ptp(rd.flap_deg) * rng.standard_normal(t.size))
+    drive = rd.drive_s1_V + 0.01 * rng.standard_normal(t.size)
+    row = {"run_id": "rd", "status": "ok", "rpm": 1000, "bearing": "true"}
+    out = analyse_loaded_ringdown(r, row, "hover_stand", (flap, drive, fs))
+    assert out.exclusion.startswith("too few cycles")
+    assert "no oscillation after the drive is cut" in out.exclusion
+    assert "Nyquist" not in out.exclusion and math.isnan(out.mu)
+
+
 # --- tables, the identified model, the rotor file ---------------------------------------------
 
 def _identified_rows():
