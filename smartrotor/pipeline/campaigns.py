@@ -193,6 +193,11 @@ def usable_name(name: str) -> bool:
 
     A folder with any other name is a failed campaign that gets no job: its problem is listed
     by the index and the summary from :func:`campaign_entry` directly.
+
+    Parameters
+    ----------
+    name : str
+        The folder name.
     """
     return valid_name(name) and name not in RESERVED
 
@@ -251,6 +256,11 @@ def campaign_table(raw_dir: str | Path) -> list[CampaignEntry]:
 
     A campaign folder is any sub-folder that is not hidden (``.name``); one without a
     ``campaign.yaml`` is a failed campaign saying so.
+
+    Parameters
+    ----------
+    raw_dir : path
+        The folder of campaign folders (``data/raw``).
     """
     raw = Path(raw_dir)
     if not raw.is_dir():
@@ -260,7 +270,15 @@ def campaign_table(raw_dir: str | Path) -> list[CampaignEntry]:
 
 
 def write_status(entry: CampaignEntry, path: str | Path) -> Path:
-    """Write a campaign's ``status.json`` (atomically)."""
+    """Write a campaign's ``status.json`` (atomically).
+
+    Parameters
+    ----------
+    entry : CampaignEntry
+        The campaign.
+    path : path
+        The file to write.
+    """
     return write_json(path, entry.as_dict())
 
 
@@ -269,6 +287,13 @@ def record_input(entry: CampaignEntry, run_id: str) -> list[str]:
 
     The ingest job then runs without it and reports the record as failed (file not found, or
     the path that leaves the campaign); when the file appears, the changed input reruns it.
+
+    Parameters
+    ----------
+    entry : CampaignEntry
+        The campaign.
+    run_id : str
+        The run sheet's ``run_id``.
     """
     row = entry.runs.get(run_id, {})
     try:
@@ -388,6 +413,11 @@ def rotor_input(entry: CampaignEntry) -> list[str]:
 
     ``[]`` if it does not exist or is not a bundled rotor or a file inside the campaign folder
     (:func:`rotor_problems` fails such a campaign).
+
+    Parameters
+    ----------
+    entry : CampaignEntry
+        The campaign.
     """
     if entry.config is None:
         return []
