@@ -70,7 +70,8 @@ def test_rows_equal_direct_predictions_and_bad_rows_carry_their_error():
     assert out[2]["flap_amplitude_deg"] > 0
 
 
-def test_campaign_predictions_file(tmp_path):
+def _demo_points(tmp_path: Path, excitation_hz: str, measured_rpm: str) -> tuple[Path, Path]:
+    """A campaign folder and a test-point table: p1 ok at 900 rpm, p2 failed without a drive."""
     campaign = tmp_path / "raw" / "demo"
     campaign.mkdir(parents=True)
     shutil.copy(EXAMPLE / "campaign.yaml", campaign / "campaign.yaml")
@@ -79,8 +80,14 @@ def test_campaign_predictions_file(tmp_path):
         w = csv.writer(handle)
         w.writerow(["run_id", "test", "series", "rpm", "excitation_hz", "voltage_rms", "ac_bias",
                     "collective_deg", "bearing", "status", "measured_rpm"])
-        w.writerow(["p1", "response", "s", "900", "15", "95", "1", "0", "false", "ok", "900.2"])
+        w.writerow(["p1", "response", "s", "900", excitation_hz, "95", "1", "0", "false", "ok",
+                    measured_rpm])
         w.writerow(["p2", "response", "s", "900", "", "95", "1", "0", "false", "failed", ""])
+    return campaign, points
+
+
+def test_campaign_predictions_file(tmp_path):
+    campaign, points = _demo_points(tmp_path, "15", "900.2")
     out = tmp_path / "processed" / "demo" / "predictions.csv"
     assert predict_campaign(campaign, points, out) == 2
     with open(out, newline="", encoding="utf8") as handle:
@@ -98,16 +105,7 @@ def test_identified_columns_are_the_model_at_the_identified_parameters(tmp_path)
     # reference: smartrotor.predict with mu and zeta overridden to the identified values
     from smartrotor.pipeline.identify import write_identified
 
-    campaign = tmp_path / "raw" / "demo"
-    campaign.mkdir(parents=True)
-    shutil.copy(EXAMPLE / "campaign.yaml", campaign / "campaign.yaml")
-    points = tmp_path / "test_points.csv"
-    with open(points, "w", newline="", encoding="utf8") as handle:
-        w = csv.writer(handle)
-        w.writerow(["run_id", "test", "series", "rpm", "excitation_hz", "voltage_rms", "ac_bias",
-                    "collective_deg", "bearing", "status", "measured_rpm"])
-        w.writerow(["p1", "response", "s", "900", "30", "95", "1", "0", "false", "ok", ""])
-        w.writerow(["p2", "response", "s", "900", "", "95", "1", "0", "false", "failed", ""])
+    campaign, points = _demo_points(tmp_path, "30", "")
     identified = tmp_path / "identified.csv"
     write_identified([
         {"campaign": "demo", "parameter": "zeta", "value": 0.18, "ci_low": 0.17, "ci_high": 0.19,
