@@ -17,7 +17,7 @@ import scipy.linalg as sla
 from numpy.typing import NDArray
 from scipy.integrate import solve_ivp
 
-from smartrotor.physics.solve.system import PeriodicSystem, friction_force
+from smartrotor.physics.solve.system import PeriodicSystem
 
 Array = NDArray[np.float64]
 
@@ -84,37 +84,43 @@ def solve_marching(system: PeriodicSystem, friction_eps: Array | None = None,
     if system.friction and friction_eps is None:
         raise ValueError("friction_eps is required for a system with friction")
     eps = np.asarray(friction_eps if friction_eps is not None else [], dtype=float)
-    lu = sla.lu_factor(system.M)
-    minv_k = sla.lu_solve(lu, system.K)
-    minv_c = sla.lu_solve(lu, system.C)
-    minv_g = sla.lu_solve(lu, system.G) if m else np.zeros((n, 0))
+    minv = sla.inv(system.M)
     size = 2 * n + m
     lin = np.zeros((size, size))
     lin[:n, n:2 * n] = np.eye(n)
-    lin[n:2 * n, :n] = -minv_k
-    lin[n:2 * n, n:2 * n] = -minv_c
-    lin[n:2 * n, 2 * n:] = minv_g
+    lin[n:2 * n, :n] = -minv @ system.K
+    lin[n:2 * n, n:2 * n] = -minv @ system.C
+    if m:
+        lin[n:2 * n, 2 * n:] = minv @ system.G
     lin[2 * n:, :n] = system.Bq
     lin[2 * n:, n:2 * n] = system.Bv
     lin[2 * n:, 2 * n:] = system.A
+    # the friction terms on the first-order form: the rate v = s . q' of each term, the force
+    # -|h| sgn_eps(v) s, premultiplied by M^-1 (the rhs is called ~10^4 times per period)
+    rubbing = [(np.asarray(fr.selector, dtype=float), minv @ np.asarray(fr.selector, dtype=float),
+                fr, float(e)) for fr, e in zip(system.friction, eps, strict=True)]
+    outer = [np.outer(ms, s) for s, ms, _, _ in rubbing]
+    has_states = bool(m) and system.state_forcing is not None
 
     def rhs(t: float, z: Array) -> Array:
         dz = lin @ z
         tt = np.array([t])
-        dz[n:2 * n] += sla.lu_solve(lu, system.force(tt)[0])
-        if m:
+        dz[n:2 * n] += minv @ system.force(tt)[0]
+        if has_states:
             dz[2 * n:] += system.state_force(tt)[0]
-        if system.friction:
-            f, _ = friction_force(system, z[None, n:2 * n], eps)
-            dz[n:2 * n] += sla.lu_solve(lu, f[0])
+        qdot = z[n:2 * n]
+        for s, ms, fr, e in rubbing:
+            dz[n:2 * n] -= (fr.magnitude * fr.sign(np.array([qdot @ s]), e)[0]) * ms
         return dz
 
     def jac(t: float, z: Array) -> Array:
-        if not system.friction:
+        if not rubbing:
             return lin
-        _, j = friction_force(system, z[None, n:2 * n], eps)
         out = lin.copy()
-        out[n:2 * n, n:2 * n] += sla.lu_solve(lu, j[0])
+        qdot = z[n:2 * n]
+        for (s, _, fr, e), o in zip(rubbing, outer, strict=True):
+            out[n:2 * n, n:2 * n] -= (fr.magnitude
+                                     * fr.sign_slope(np.array([qdot @ s]), e)[0]) * o
         return out
 
     period = system.period
