@@ -32,9 +32,13 @@ run: $(RUN_STAMP)
 	$(BIN)/python -m smartrotor.pipeline.runner --cores $${CORES:-2} $(STRICT_FLAG)
 
 ## test: install if needed (with test extras), run ruff and the test suite
+## (TEST_JOBS pytest workers, default 2; the tests of one file stay on one worker, which keeps
+## the module fixtures of the workflow tests single; BLAS single-threaded under the workers)
+TEST_JOBS ?= 2
 test: $(TEST_STAMP)
 	$(BIN)/ruff check .
-	$(BIN)/python -m pytest
+	OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 \
+	  $(BIN)/python -m pytest -n $(TEST_JOBS) --dist loadfile
 
 ## test-slurm: the bundled campaigns through SLURM and locally; every output table must agree.
 ## Needs a SLURM cluster (root on Debian: `tools/slurm-local.sh` sets up one here); not in `make test`.

@@ -14,6 +14,7 @@ from __future__ import annotations
 import io
 import math
 import re
+import textwrap
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -254,14 +255,21 @@ def ringdown_figure(p: RingdownPlot) -> bytes:
         The ring-down's time history, cut, moving-block and Coulomb fits.
     """
     plt = _plt()
-    fig, axes = plt.subplots(1, 3, figsize=(12.3, 3.3), layout="constrained")
+    # three panels of fixed size: a fixed layout (constrained layout took half the figure's
+    # rendering time on the 2-core machine)
+    fig, axes = plt.subplots(1, 3, figsize=(12.3, 3.3))
+    fig.subplots_adjust(left=0.055, right=0.99, bottom=0.16, top=0.83, wspace=0.27)
     ax = axes[0]
-    ax.plot(p.t * 1e3, p.flap_deg, color="#333", lw=0.8)
+    span = max(p.window_s[1] - p.cut_s, 1e-6)
+    lo, hi = max(p.t[0], p.cut_s - 1.5 * span), min(p.t[-1], p.window_s[1] + span)
+    # only the samples in view (and one either side): a record of seconds at kHz rates
+    # would otherwise put every sample into the SVG
+    shown = slice(max(int(np.searchsorted(p.t, lo)) - 1, 0), int(np.searchsorted(p.t, hi)) + 1)
+    ax.plot(p.t[shown] * 1e3, p.flap_deg[shown], color="#333", lw=0.8)
     ax.axvspan(p.window_s[0] * 1e3, p.window_s[1] * 1e3, color="#1f4e79", alpha=0.12,
                label="free decay analysed")
     ax.axvline(p.cut_s * 1e3, color="#c62828", lw=1.2, label="drive cut detected")
-    span = max(p.window_s[1] - p.cut_s, 1e-6)
-    ax.set_xlim(max(p.t[0], p.cut_s - 1.5 * span) * 1e3, min(p.t[-1], p.window_s[1] + span) * 1e3)
+    ax.set_xlim(lo * 1e3, hi * 1e3)
     ax.set_xlabel("time [ms]")
     ax.set_ylabel("flap [deg]")
     ax.legend(loc="upper right", framealpha=0.85)
@@ -286,11 +294,9 @@ def ringdown_figure(p: RingdownPlot) -> bytes:
                 label="viscous + Coulomb fit")
         ax.set_yscale("log")
         ax.legend(loc="upper right", framealpha=0.85)
-        ax.text(0.03, 0.05, plain(p.coulomb_text), transform=ax.transAxes, fontsize=8,
-                parse_math=False)
+        ax.text(0.03, 0.05, textwrap.fill(plain(p.coulomb_text), 44), transform=ax.transAxes,
+                fontsize=8, parse_math=False)
     else:
-        import textwrap
-
         ax.text(0.5, 0.5, textwrap.fill(plain(p.coulomb_text or "no Coulomb-envelope fit"), 36),
                 ha="center", va="center", transform=ax.transAxes, fontsize=8, parse_math=False)
         ax.set_xticks([])
