@@ -38,7 +38,7 @@ TEST_JOBS ?= 2
 test: $(TEST_STAMP)
 	$(BIN)/ruff check .
 	OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 \
-	  $(BIN)/python -m pytest -n $(TEST_JOBS) --dist loadfile
+	  $(BIN)/python -m pytest -n $(TEST_JOBS) --dist loadfile --durations=10
 
 ## test-slurm: the bundled campaigns through SLURM and locally; every output table must agree.
 ## Needs a SLURM cluster (root on Debian: `tools/slurm-local.sh` sets up one here); not in `make test`.

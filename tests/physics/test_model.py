@@ -68,8 +68,10 @@ def _fet_and_marching(rotor, **kw):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
         fet = solve_periodic(model.system)
-        march = solve_marching(model.system, friction_eps=fet.friction_eps, rtol=1e-8,
-                               atol=1e-12, periodic_tol=1e-6, max_periods=400)
+        # rtol 1e-6 gives the periodic state of rtol 1e-8 to 9 significant digits (Mach vacuum
+        # 10 Hz and Froude 3/rev, equal numbers of periods), 2-3x faster; the comparison is 5e-3
+        march = solve_marching(model.system, friction_eps=fet.friction_eps, rtol=1e-6,
+                               atol=1e-10, periodic_tol=1e-6, max_periods=400)
     assert fet.converged and march.converged
     return _prediction(model, fet, "fet"), _prediction(model, march, "time-marching"), model
 

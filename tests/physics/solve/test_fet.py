@@ -102,7 +102,9 @@ def test_coulomb_friction_fet_matches_time_marching(ratio):
     system = friction_oscillator(ratio)
     fet = solve_periodic(system)
     assert fet.converged
-    march = solve_marching(system, friction_eps=fet.friction_eps, rtol=1e-10, atol=1e-13)
+    # the reference's own error: rtol 1e-8 moves its first harmonic by 1e-11 and its time history
+    # by 1e-9 of the amplitude from rtol 1e-10 (ratios 0.1 and 0.8), 3x faster; far below 5e-3
+    march = solve_marching(system, friction_eps=fet.friction_eps, rtol=1e-8, atol=1e-12)
     assert march.converged
     a_fet = abs(fet.harmonic("q", 1)[0])
     a_march = abs(march.harmonic("q", 1)[0])
