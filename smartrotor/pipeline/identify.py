@@ -41,7 +41,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from scipy import stats
+from scipy import special
 
 from smartrotor.config import Rotor, load_rotor
 from smartrotor.errors import InputError, SmartrotorError
@@ -635,7 +635,7 @@ def fit_mu(rotor: Rotor, points: Sequence[TestPoint], bearing: bool,
         return fit
 
     # 4. profile likelihood: {mu : SSR(mu) <= SSR_min (1 + F(1, n-1) / (n - 1))}
-    f_crit = stats.f.ppf(CONFIDENCE, 1, n - 1)
+    f_crit = special.fdtri(1, n - 1, CONFIDENCE)
     crit = ssr_min * (1.0 + f_crit / (n - 1))
     t_lo, closed_lo = _profile_bound(group, theta, ssr_min, crit, info, -1, (lo, hi))
     t_hi, closed_hi = _profile_bound(group, theta, ssr_min, crit, info, +1, (lo, hi))
@@ -646,7 +646,7 @@ def fit_mu(rotor: Rotor, points: Sequence[TestPoint], bearing: bool,
         jz = np.array([p.sensitivity_zeta * (1 + ri) for p, ri in zip(used, r, strict=True)])
         if np.all(np.isfinite(jz)):
             dtheta_dlnzeta = -float(jac @ jz) / info
-            widen = stats.norm.ppf(0.5 + CONFIDENCE / 2) * abs(dtheta_dlnzeta) * zeta[1] / zeta[0]
+            widen = special.ndtri(0.5 + CONFIDENCE / 2) * abs(dtheta_dlnzeta) * zeta[1] / zeta[0]
             fit.details += (f"; zeta's uncertainty adds +-{100 * widen:.2g} % "
                             f"(d ln mu/d ln zeta = {dtheta_dlnzeta:.3g})")
     fit.ci_low = math.exp(theta - math.hypot(theta - t_lo, widen)) if closed_lo else 0.0
@@ -823,13 +823,13 @@ def identify_zeta(rows: Sequence[Mapping[str, Any]], campaign: str = "",
     # the repeats' scatter counts when it is significantly larger than the estimator's own
     # (variation between records beyond the noise: F test at 5 %), else the bootstrap's
     use_t = math.isfinite(s_rep) and (not math.isfinite(s_boot) or (
-        s_rep**2 / s_boot**2 > stats.chi2.ppf(CONFIDENCE, n - 1) / (n - 1)))
+        s_rep**2 / s_boot**2 > 2 * special.gammaincinv((n - 1) / 2, CONFIDENCE) / (n - 1)))
     spread = s_rep if use_t else s_boot
     u = spread / math.sqrt(n)
     if math.isfinite(s_boot):
         u = math.hypot(u, s_boot / math.sqrt(n_bootstrap * n))   # the bias correction's own
-    k = stats.t.ppf(0.5 + CONFIDENCE / 2, n - 1) if use_t else \
-        stats.norm.ppf(0.5 + CONFIDENCE / 2)
+    k = special.stdtrit(n - 1, 0.5 + CONFIDENCE / 2) if use_t else \
+        special.ndtri(0.5 + CONFIDENCE / 2)
     out.update(ci_low=value - k * u, ci_high=value + k * u, identifiable=True)
     biases = [u_[2] for u_ in used]
     corrected = all(u_[3] == "record" for u_ in used)
@@ -1044,7 +1044,7 @@ def identify_loaded_ringdowns(rotor: Rotor, rows: Sequence[Mapping[str, Any]], f
         return [], points
     out = []
     method = METHODS["loaded_ringdown"]
-    z95 = stats.norm.ppf(0.5 + CONFIDENCE / 2)
+    z95 = special.ndtri(0.5 + CONFIDENCE / 2)
     for bearing in sorted({a.bearing for a in analysed}):
         group = [a for a in analysed if a.bearing == bearing]
         ok = [a for a in group if not a.exclusion and math.isfinite(a.mu)]
@@ -1173,7 +1173,7 @@ def identify_campaign(campaign_dir: str | Path, processed_dir: str | Path,
     best = identified_values([zeta_row, *loaded_rows]).get("zeta")
     if best is not None:
         zeta = (best["value"], (best["ci_high"] - best["ci_low"])
-                / (2 * stats.norm.ppf(0.5 + CONFIDENCE / 2)), best["method"])
+                / (2 * special.ndtri(0.5 + CONFIDENCE / 2)), best["method"])
     try:
         fits = _fit_groups(rotor, tp_rows, facility, zeta, mu_range, threshold)
         rows += [f.row(name) for f in fits]

@@ -1,4 +1,4 @@
-"""Start-up of the command line: ``smartrotor --help`` stays light.
+"""Start-up of the command line and of the model: ``smartrotor --help`` and the model stay light.
 
 Reference: the interpreter's own table of loaded modules (``sys.modules``), read in a fresh
 process after it ran the command's entry point exactly as ``python -m smartrotor.cli.main`` does.
@@ -63,7 +63,17 @@ def test_subcommand_help_imports_no_heavy_library(command):
     assert heavy(names) == []
 
 
+def test_the_model_imports_no_heavy_library():
+    # every prediction, identification and model-curve job of the workflow (and `smartrotor
+    # predict`) imports these; scipy.signal (and the scipy.stats it pulls in) cost 1.4 s of each
+    # job's start-up, scipy.integrate 0.3 s, though a FET prediction needs neither
+    names, _ = loaded_modules(run="import smartrotor.physics.model, smartrotor.pipeline.identify")
+    assert {"smartrotor.physics.coupled", "smartrotor.pipeline.identify"} <= names
+    assert heavy(names) == []
+    assert not {"scipy.stats", "scipy.integrate"} & names
+
+
 def test_the_check_can_fail():
-    # the same probe around an import that does load them (the model) lists them
-    names, _ = loaded_modules(run="import smartrotor.physics.model")
+    # the same probe around an import that does load one lists it
+    names, _ = loaded_modules(run="import scipy.signal")
     assert "scipy.signal" in heavy(names)

@@ -55,7 +55,6 @@ from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.signal import lfilter
 
 from smartrotor.errors import InputError
 from smartrotor.physics.aero.theodorsen import flap_constants, hinge_position
@@ -781,6 +780,10 @@ def indicial_response(
     -------
     IndicialResponse
     """
+    # imported here: scipy.signal costs 1.4 s to import on the 2-core machine, and a prediction
+    # (the state-space form) never needs it
+    from scipy.signal import lfilter
+
     d = np.asarray(delta, dtype=float)
     if d.ndim != 1 or d.size < 2 or np.any(~np.isfinite(d)):
         raise InputError("delta must be a 1-D finite array with at least 2 samples")

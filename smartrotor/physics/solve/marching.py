@@ -15,7 +15,6 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 from numpy.typing import NDArray
-from scipy.integrate import solve_ivp
 
 from smartrotor.physics.solve.system import PeriodicSystem
 
@@ -80,6 +79,8 @@ def solve_marching(system: PeriodicSystem, friction_eps: Array | None = None,
         State ``[q, q', x]`` at t = 0 to start from (default: rest).  Starting from another
         solver's periodic solution tests whether that solution is an attracting steady state.
     """
+    from scipy.integrate import solve_ivp  # here: a FET prediction need not import it
+
     n, m = system.n, system.m
     if system.friction and friction_eps is None:
         raise ValueError("friction_eps is required for a system with friction")
