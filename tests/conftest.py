@@ -10,21 +10,6 @@ from smartrotor.config import load_rotor
 from smartrotor.rig.sensors import make_campaign
 
 
-def pytest_collection_modifyitems(config, items):
-    """Run the longest tests first: the workflow tests, then the other slow ones, then the rest.
-
-    With ``make test``'s two pytest-xdist workers (one file per worker at a time) this is
-    longest-first scheduling: the short files fill in at the end instead of one worker running a
-    minutes-long workflow test alone.  The order within each group is the collection order.
-    """
-    def rank(item):
-        if "workflow" in item.path.parts:
-            return 0
-        return 1 if item.get_closest_marker("slow") else 2
-
-    items.sort(key=rank)
-
-
 @pytest.fixture(scope="session")
 def froude():
     return load_rotor("froude")

@@ -129,26 +129,6 @@ class PeriodicSystem:
                           dtype=float).reshape(len(t), self.m)
 
 
-def friction_force(system: PeriodicSystem, qdot: Array, eps: Array) -> tuple[Array, Array]:
-    """Regularised friction force ``N(q')`` and its Jacobian for states ``qdot`` of shape (k, n).
-
-    Returns
-    -------
-    force : ndarray, shape (k, n)
-    jacobian : ndarray, shape (k, n, n)
-        dN/dq' at each time.
-    """
-    k, n = qdot.shape
-    force = np.zeros((k, n))
-    jac = np.zeros((k, n, n))
-    for fr, e in zip(system.friction, eps, strict=True):
-        s = np.asarray(fr.selector, dtype=float)
-        v = qdot @ s
-        force -= np.outer(fr.sign(v, e), s) * fr.magnitude
-        jac -= fr.magnitude * fr.sign_slope(v, e)[:, None, None] * np.outer(s, s)[None, :, :]
-    return force, jac
-
-
 def state_matrix(system: PeriodicSystem) -> Array:
     """First-order form ``z' = A z`` of the unforced linear system, ``z = [q, q', x]``.
 
