@@ -219,6 +219,14 @@ class CoulombFriction:
         th = np.tanh(rate / width)
         return (1.0 - th**2) / width
 
+    def rate_of_sign(self, sign: Array, width: float) -> Array:
+        """Inverse of :meth:`sign`: the rate at which the regularised sign is ``sign`` [rad/s].
+
+        ``width * artanh(sign)`` for ``|sign| < 1`` (the rate of a joint that holds a moment
+        below the Coulomb limit).
+        """
+        return width * np.arctanh(sign)
+
     def with_magnitude(self, magnitude: float) -> CoulombFriction:
         """Return the same term with another moment magnitude [N m]."""
         return dataclasses.replace(self, magnitude=float(magnitude))

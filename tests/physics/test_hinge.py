@@ -124,6 +124,16 @@ def test_sign_slope_is_the_derivative_of_the_sign(v, width):
                                                                       abs=1e-9 / width)
 
 
+@settings(max_examples=40, deadline=None)
+@given(s=st.floats(-0.999, 0.999), width=st.floats(1e-4, 5.0))
+def test_rate_of_sign_inverts_the_sign(s, width):
+    """Reference: the law itself; the rate returned gives back the sign asked for."""
+    term = CoulombFriction(np.array([1.0]), 0.3)
+    rate = term.rate_of_sign(np.array([s]), width)
+    assert term.sign(rate, width)[0] == pytest.approx(s, abs=1e-12)
+    assert np.sign(rate[0]) == np.sign(s)
+
+
 def test_sign_tends_to_sgn_as_the_width_vanishes():
     """Reference: Coulomb's law, -|h| sgn(v), for v != 0."""
     term = CoulombFriction(np.array([1.0]), 0.3)

@@ -873,6 +873,8 @@ class _Friction:
         self.n_points = n_points
         self.magnitude = np.repeat([fr.magnitude for fr in terms], n_points)
         self.inverse = 1.0 / self.magnitude
+        #: every term has the inverse law ``rate_of_sign`` (for :func:`_predict_moments`)
+        self.invertible = all(hasattr(fr, "rate_of_sign") for fr in terms)
 
     def sign(self, rate: Array, width: float) -> Array:
         """Regularised sign of the rates at every Gauss point of every term."""
@@ -890,12 +892,20 @@ class _Friction:
         return np.concatenate([fr.sign_slope(rate[i * k:(i + 1) * k], width)
                                for i, fr in enumerate(self.terms)])
 
+    def rate_of_sign(self, sign: Array, width: float) -> Array:
+        """Return the rates at which the regularised signs are ``sign`` (|sign| < 1)."""
+        if len(self.terms) == 1:
+            return self.terms[0].rate_of_sign(sign, width)
+        k = self.n_points
+        return np.concatenate([fr.rate_of_sign(sign[i * k:(i + 1) * k], width)
+                               for i, fr in enumerate(self.terms)])
+
     def residual(self, v_lin: Array, h: Array, phi: Array,
                  eps: float) -> tuple[Array, Array, float]:
         """Rates ``v``, residual ``g = phi - |h_f| sgn_eps(v)`` and ``max |g| / |h_f|``."""
         v = v_lin - h @ phi
         g = phi - self.magnitude * self.sign(v, eps)
-        return v, g, float(np.max(np.abs(g) * self.inverse))
+        return v, g, float((np.abs(g) * self.inverse).max())
 
 
 _FLOOR_TOL = 1e-6   # residual accepted when the line search finds no descent (round-off)
@@ -960,11 +970,17 @@ def _solve_friction_from(v_lin: Array, h: Array, law: _Friction, eps_relative: f
     peak = max(float(np.max(np.abs(v_lin))), 1e-300)
     floor = 1e-12 * peak
     iterations = 0
-    eps = 0.3 * peak if eps is None else eps
+    if eps is None:
+        eps = 0.3 * peak
+        phi = _next_stage(v_lin, h, law, phi, eps, row_size)
+        iterations += law.invertible
     last: tuple[Array, float] | None = None          # last converged (phi, eps)
     while True:
+        # a stage on the way is converged to `tol` only: it is a first guess of the next one
+        final = eps_final is not None and eps <= eps_final * (1 + 1e-9)
         trial, converged, its, res, sign = _newton_friction(v_lin, h, law, phi, eps, tol,
-                                                            max_iter, row_size)
+                                                            max_iter, row_size,
+                                                            polish=2 if final else 0)
         iterations += its
         if not converged:
             if last is None or eps >= last[1] * 10 ** (-1 / 64):
@@ -975,16 +991,34 @@ def _solve_friction_from(v_lin: Array, h: Array, law: _Friction, eps_relative: f
         phi = trial
         last = (phi, eps)
         if eps_final is not None:
-            if eps <= eps_final * (1 + 1e-9):
+            if final:
                 return phi, eps, True, iterations, res, sign
             eps = max(0.1 * eps, eps_final)
+            phi = _next_stage(v_lin, h, law, phi, eps, row_size)
+            iterations += law.invertible
             continue
         rate = max(_peak_rate(v_lin, h, phi), floor)
         if eps <= eps_relative * rate * (1 + 1e-6) or rate <= 10 * floor:
+            if res > _ROUNDOFF:                       # the last stage: to round-off
+                phi, _, more, res, sign = _newton_friction(v_lin, h, law, phi, eps, tol,
+                                                           max_iter, row_size, sign)
+                iterations += more
             out = _fix_width(v_lin, h, law, phi, eps, eps_relative, tol, max_iter, row_size,
                              (res, sign))
             return out[:3] + (iterations + out[3],) + out[4:]
         eps = max(min(0.1 * eps, 0.3 * rate), eps_relative * rate)
+        phi = _next_stage(v_lin, h, law, phi, eps, row_size)
+        iterations += law.invertible
+
+
+def _next_stage(v_lin: Array, h: Array, law: _Friction, phi: Array, eps: float,
+                row_size: Array | None) -> Array:
+    """First guess of a continuation stage at width ``eps`` from the last stage's moments."""
+    if not law.invertible:
+        return phi
+    if row_size is None:
+        row_size = np.max(np.abs(np.asarray(h)), axis=1)
+    return _predict_moments(v_lin, h, law, phi, eps, row_size)
 
 
 def _fix_width(v_lin: Array, h: Array, law: _Friction, phi: Array, eps: float,
@@ -1033,7 +1067,7 @@ def _fix_width(v_lin: Array, h: Array, law: _Friction, phi: Array, eps: float,
 
 def _newton_friction(v_lin: Array, h: Array, law: _Friction, phi: Array, eps: float,
                      tol: float, max_iter: int, row_size: Array | None = None,
-                     sign: int = 0) -> tuple[Array, bool, int, float, int]:
+                     sign: int = 0, polish: int = 2) -> tuple[Array, bool, int, float, int]:
     """Damped Newton iterations for ``g(phi) = phi - |h_f| sgn_eps(v_lin - H phi) = 0``.
 
     Written in ``phi``, which stays bounded where the flap sticks; converged when
@@ -1041,7 +1075,8 @@ def _newton_friction(v_lin: Array, h: Array, law: _Friction, phi: Array, eps: fl
     cannot decrease at all (round-off), a residual below ``_FLOOR_TOL`` is accepted.  Once
     converged, up to two full steps more are taken while they reduce the residual (quadratic
     convergence: from ``tol`` to round-off), so that solutions reached from different first
-    guesses agree to round-off, not to ``tol``.
+    guesses agree to round-off, not to ``tol`` (``polish`` steps at most; 0 for a first guess of
+    other equations).
 
     Returns
     -------
@@ -1056,7 +1091,6 @@ def _newton_friction(v_lin: Array, h: Array, law: _Friction, phi: Array, eps: fl
     magnitude = law.magnitude
     v, g, res = law.residual(v_lin, h, phi, eps)
     iterations = 0
-    polish = 2
     while True:
         converged = res < tol
         if converged and (res <= _ROUNDOFF or polish == 0):
@@ -1098,12 +1132,21 @@ def _condensed(h: Array, d: Array, row_size: Array) -> tuple[Array, Array, Array
     """Active points, inactive points and the Jacobian block of the active ones."""
     active = _active(d, row_size)
     a = np.flatnonzero(active)
-    f = np.flatnonzero(~active)
     if not a.size:
-        return a, f, None
-    jac = h[np.ix_(a, a)] * d[a][:, None] if f.size else np.asarray(h) * d[:, None]
-    jac[np.diag_indices_from(jac)] += 1.0
+        return a, a, None
+    if a.size == active.size:
+        f = a[:0]
+        jac = np.asarray(h) * d[:, None]
+    else:
+        f = np.flatnonzero(~active)
+        jac = h[a[:, None], a] * d[a][:, None]
+    jac.ravel()[::a.size + 1] += 1.0
     return a, f, jac
+
+
+@lru_cache(maxsize=64)
+def _identity_pivots(n: int) -> Array:
+    return np.arange(n, dtype=np.int32)
 
 
 def _lu(jac: Array) -> tuple[Array, Array, int]:
@@ -1111,8 +1154,8 @@ def _lu(jac: Array) -> tuple[Array, Array, int]:
     lu, piv, info = lapack.dgetrf(jac)
     if info > 0:
         return lu, piv, 0
-    swaps = int(np.count_nonzero(piv != np.arange(len(piv))))
-    sign = -1 if (swaps + int(np.count_nonzero(np.diag(lu) < 0))) % 2 else 1
+    swaps = int(np.count_nonzero(piv != _identity_pivots(len(piv))))
+    sign = -1 if (swaps + int(np.count_nonzero(lu.diagonal() < 0))) % 2 else 1
     return lu, piv, sign
 
 
@@ -1131,8 +1174,11 @@ def _jacobian_solve(h: Array, d: Array, rhs: Array, row_size: Array) -> tuple[Ar
     if jac is None:
         return x, 1
     lu, piv, sign = _lu(jac)
-    da = d[a] if x.ndim == 1 else d[a][:, None]
-    r = rhs[a] - da * (h[np.ix_(a, f)] @ x[f]) if f.size else x
+    if f.size:
+        da = d[a] if x.ndim == 1 else d[a][:, None]
+        r = rhs[a] - da * (h[a[:, None], f] @ x[f])
+    else:
+        r = x
     if sign == 0:
         x[a] = np.linalg.lstsq(jac, r, rcond=None)[0]
     else:
@@ -1275,14 +1321,50 @@ def _interpolated_moments(coarse: PeriodicSolution, fmesh: TimeMesh) -> Array:
     return np.concatenate([np.interp(tg, t_old, row, period=fmesh.period) for row in phi_old])
 
 
+#: ``|phi| / |h_f|`` below which a coarser mesh's joint is taken to hold (:func:`_predict_moments`)
+_HOLDING = 0.999
+
+
+def _predict_moments(v_lin: Array, h: Array, law: _Friction, phi: Array, eps: float,
+                     row_size: Array) -> Array:
+    """One Newton step from a coarser mesh's moments, in the inverse form where the joint holds.
+
+    Interpolated from the coarser mesh, the moments are a close first guess both where the joint
+    slides (the Coulomb limit) and where it holds (the holding moment) — but the rates they give
+    where it holds are tens to hundreds of widths off (the width is a thousandth of the peak
+    rate), where the regularised law is saturated and the Newton step of the direct form
+    ``g = phi - |h_f| sgn(v)`` sees no slope.  Where ``|phi| < 0.999 |h_f|`` this step is taken
+    on the inverse form of the same equation, ``v - sgn^-1(phi / |h_f|) = 0`` (the same root),
+    linearised at the moment held: the row ``(I + diag(d) H) dphi = d (v - sgn^-1(phi/|h_f|))``
+    with ``d = |h_f| sgn'(sgn^-1(phi/|h_f|))``; elsewhere the row of the direct Newton step.  The
+    Newton iterations of the direct form then start from its result at the mesh's width.
+    On the 100-point friction sweep of ``benchmarks/`` this replaces the continuation from three
+    times the width (4 324 Newton iterations on the finer meshes) by 2 309 iterations, reaching
+    the same solutions (to 8e-12 of the Coulomb limit).
+    """
+    s = phi * law.inverse
+    hold = np.abs(s) < _HOLDING
+    v = v_lin - h @ phi
+    d = law.magnitude * law.slope(v, eps)
+    rhs = law.magnitude * law.sign(v, eps) - phi
+    if hold.any():
+        rate = law.rate_of_sign(np.where(hold, s, 0.0), eps)
+        d_hold = law.magnitude * law.slope(rate, eps)
+        d = np.where(hold, d_hold, d)
+        rhs = np.where(hold, d_hold * (v - rate), rhs)
+    return phi + _jacobian_solve(h, d, rhs, row_size)[0]
+
+
 def _solve_canonical(v_lin: Array, h: Array, law: _Friction, eps_relative: float,
                      width: float | None, coarse: Callable | None, row_size: Array,
                      tol: float = 1e-8, max_iter: int = 60) -> tuple:
     """Friction moments at the width ``width`` (None: the fixed point), by one fixed path.
 
     On the first mesh (``width`` None) the continuation from ``phi = 0``; on a finer one the
-    coarser mesh's moments of this point, interpolated in time (``coarse()``), continued from
-    three times the width, and the cold continuation if that fails.  The path depends on the
+    coarser mesh's moments of this point, interpolated in time (``coarse()``), one step of
+    :func:`_predict_moments` and Newton iterations at the width; if they fail, the continuation
+    from the interpolated moments at three times the width, and the cold continuation if that
+    fails too.  The path depends on the
     equations only — never on what was solved before — because the periodic problem with
     friction can have several solutions (Froude hover 3/rev at mu = 0.045-0.05: started from a
     neighbouring mu's solution, Newton iterations reach a stable 8-element solution whose peak
@@ -1292,8 +1374,18 @@ def _solve_canonical(v_lin: Array, h: Array, law: _Friction, eps_relative: float
     if width is None:
         return _solve_friction(v_lin, h, law, eps_relative, tol, max_iter, None, row_size)
     if coarse is not None:
-        return _solve_friction(v_lin, h, law, eps_relative, tol, max_iter,
-                               (coarse(), 3 * width, width), row_size)
+        phi0 = coarse()
+        its = 0
+        if law.invertible:
+            first = _predict_moments(v_lin, h, law, phi0, width, row_size)
+            phi, converged, its, res, sign = _newton_friction(v_lin, h, law, first, width, tol,
+                                                              _WARM_ITER, row_size)
+            its += 1
+            if converged:
+                return phi, width, True, its, res, sign
+        out = _solve_friction(v_lin, h, law, eps_relative, tol, max_iter,
+                              (phi0, 3 * width, width), row_size)
+        return out[:3] + (out[3] + its,) + out[4:]
     return _solve_friction_from(v_lin, h, law, eps_relative, tol, max_iter,
                                 np.zeros_like(v_lin), None, width, row_size=row_size)
 

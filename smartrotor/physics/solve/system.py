@@ -41,6 +41,13 @@ class FrictionTerm(Protocol):
         Row giving the rubbing coordinate from ``q``.
     magnitude : float
         Force/moment magnitude ``h`` in the units of the generalised force of ``s . q``.
+
+    Notes
+    -----
+    A term may also define ``rate_of_sign(sign, width)``, the inverse of :meth:`sign` on
+    ``|sign| < 1``; the FET solver then starts each finer mesh of a refinement with a Newton step
+    written in that form where the coarser mesh's joint holds (see
+    :func:`smartrotor.physics.solve.fet._predict_moments`).
     """
 
     selector: Array

@@ -335,3 +335,48 @@ def test_circulant_solver_keeps_element_nodes_near_element_resonance():
         ref = spla.splu(_linear_operator(system, mesh)).solve(b)
         assert solver.condensed is condensed
         assert np.max(np.abs(solver.solve(b) - ref)) < 1e-8 * np.max(np.abs(ref))
+
+
+@dataclasses.dataclass(frozen=True)
+class DirectLawOnly:
+    """A Coulomb term without the inverse law: the finer meshes are reached by continuation."""
+
+    term: CoulombFriction
+
+    @property
+    def selector(self):
+        return self.term.selector
+
+    @property
+    def magnitude(self):
+        return self.term.magnitude
+
+    def sign(self, rate, width):
+        return self.term.sign(rate, width)
+
+    def sign_slope(self, rate, width):
+        return self.term.sign_slope(rate, width)
+
+    def with_magnitude(self, magnitude):
+        return DirectLawOnly(self.term.with_magnitude(magnitude))
+
+
+@pytest.mark.parametrize("ratio", [0.4, 0.8])
+def test_inverse_law_start_of_a_finer_mesh_reaches_the_continuations_solution(ratio):
+    # reference: the same regularised equations on the finer mesh solved by the continuation
+    # from three times the width (the path of a term without `rate_of_sign`); the step in the
+    # inverse form where the coarse joint holds (and the continuation's stages started the same
+    # way) must reach the same solution, to round-off.  (Ratio 0.8 on 16 elements is a case
+    # where the Newton iterations after that step fail and the continuation takes over.)
+    system = friction_oscillator(ratio)
+    direct = dataclasses.replace(system, friction=tuple(DirectLawOnly(fr)
+                                                        for fr in system.friction))
+    coarse = solve_fet(system, n_elements=8)
+    held = np.abs(coarse.friction_moment[0]) < 0.999 * system.friction[0].magnitude
+    assert coarse.converged and held.any() and not held.all()   # holds part of the cycle
+    for n_elements in (16, 32):
+        predicted = solve_fet(system, n_elements=n_elements, warm_start=coarse)
+        continued = solve_fet(direct, n_elements=n_elements, warm_start=coarse)
+        assert predicted.converged and continued.converged
+        scale = np.max(np.abs(continued.q))
+        assert np.max(np.abs(predicted.q - continued.q)) < 1e-10 * scale
