@@ -1076,7 +1076,7 @@ def _newton_friction(v_lin: Array, h: Array, law: _Friction, phi: Array, eps: fl
     converged, up to two full steps more are taken while they reduce the residual (quadratic
     convergence: from ``tol`` to round-off), so that solutions reached from different first
     guesses agree to round-off, not to ``tol`` (``polish`` steps at most; 0 for a first guess of
-    other equations).
+    other equations).  The polishing steps reuse the factorisation of the last step.
 
     Returns
     -------
@@ -1091,13 +1091,20 @@ def _newton_friction(v_lin: Array, h: Array, law: _Friction, phi: Array, eps: fl
     magnitude = law.magnitude
     v, g, res = law.residual(v_lin, h, phi, eps)
     iterations = 0
+    factors = None
     while True:
         converged = res < tol
         if converged and (res <= _ROUNDOFF or polish == 0):
             break
         if iterations >= max_iter:
             break
-        step, sign = _newton_step(h, magnitude * law.slope(v, eps), g, row_size)
+        if converged and factors is not None:
+            # polishing on the last factorisation (a chord step: the Jacobian has moved by
+            # O(tol) since, so each step still gains ~8 digits; the root is the residual's)
+            step = _factor_solve(factors, h, -g)
+        else:
+            factors = _factorise(h, magnitude * law.slope(v, eps), row_size)
+            step, sign = _factor_solve(factors, h, -g), factors.sign
         iterations += 1
         if converged:                           # polishing: full steps while they help
             polish -= 1
@@ -1139,13 +1146,16 @@ def _condensed(h: Array, d: Array, row_size: Array) -> tuple[Array, Array, Array
         jac = np.asarray(h) * d[:, None]
     else:
         f = np.flatnonzero(~active)
-        jac = h[a[:, None], a] * d[a][:, None]
-    jac.ravel()[::a.size + 1] += 1.0
+        jac = np.asarray(h)[a][:, a]             # rows, then columns: cheaper than h[ix]
+        jac *= d[a][:, None]
+    diagonal = _identity_pivots(a.size)
+    jac[diagonal, diagonal] += 1.0              # (jac may be stored by columns)
     return a, f, jac
 
 
 @lru_cache(maxsize=64)
 def _identity_pivots(n: int) -> Array:
+    """``0, 1, ..., n - 1`` (LAPACK's pivots without a row exchange; diagonal indices)."""
     return np.arange(n, dtype=np.int32)
 
 
@@ -1159,8 +1169,21 @@ def _lu(jac: Array) -> tuple[Array, Array, int]:
     return lu, piv, sign
 
 
-def _jacobian_solve(h: Array, d: Array, rhs: Array, row_size: Array) -> tuple[Array, int]:
-    """Solve ``(I + diag(d) H) x = rhs``, condensed onto the points that are near sticking.
+@dataclass(frozen=True)
+class _Factors:
+    """``I + diag(d) H`` condensed onto its active points, factorised (:func:`_factorise`)."""
+
+    active: Array
+    inactive: Array
+    d: Array
+    jac: Array | None           # the condensed block (None: no active point)
+    lu: Array | None
+    piv: Array | None
+    sign: int                   # of the determinant (0: singular, solved by least squares)
+
+
+def _factorise(h: Array, d: Array, row_size: Array) -> _Factors:
+    """Condense ``I + diag(d) H`` onto the points that are near sticking and factorise it.
 
     Where the joint slides fast, the law is saturated and ``d = |h_f| sgn_eps'(v)`` (for
     ``tanh``: ``|h_f| sech^2(v/eps)/eps``) vanishes (below 1e-300 for ``|v| > 350 eps``); those
@@ -1170,25 +1193,40 @@ def _jacobian_solve(h: Array, d: Array, rhs: Array, row_size: Array) -> tuple[Ar
     condensed block (the other rows are the identity), so its sign comes with the factors.
     """
     a, f, jac = _condensed(h, d, row_size)
-    x = np.array(rhs, dtype=float)
     if jac is None:
-        return x, 1
+        return _Factors(a, f, d, None, None, None, 1)
     lu, piv, sign = _lu(jac)
+    return _Factors(a, f, d, jac, lu, piv, sign)
+
+
+def _factor_solve(fac: _Factors, h: Array, rhs: Array) -> Array:
+    """Solve ``(I + diag(d) H) x = rhs`` with the factors of :func:`_factorise`."""
+    x = np.array(rhs, dtype=float)
+    if fac.jac is None:
+        return x
+    a, f, d = fac.active, fac.inactive, fac.d
     if f.size:
         da = d[a] if x.ndim == 1 else d[a][:, None]
-        r = rhs[a] - da * (h[a[:, None], f] @ x[f])
+        if isinstance(h, _Influence) and x.ndim == 1:
+            xf = x.copy()
+            xf[a] = 0.0
+            hx = (h @ xf)[a]                     # by FFT: no gather of the (a, f) block
+        else:
+            hx = h[a[:, None], f] @ x[f]
+        r = rhs[a] - da * hx
     else:
         r = x
-    if sign == 0:
-        x[a] = np.linalg.lstsq(jac, r, rcond=None)[0]
+    if fac.sign == 0:
+        x[a] = np.linalg.lstsq(fac.jac, r, rcond=None)[0]
     else:
-        x[a] = lapack.dgetrs(lu, piv, r)[0]
-    return x, sign
+        x[a] = lapack.dgetrs(fac.lu, fac.piv, r)[0]
+    return x
 
 
-def _newton_step(h: Array, d: Array, g: Array, row_size: Array) -> tuple[Array, int]:
-    """Newton step ``(I + diag(d) H) x = -g`` and the sign of the Jacobian's determinant."""
-    return _jacobian_solve(h, d, -g, row_size)
+def _jacobian_solve(h: Array, d: Array, rhs: Array, row_size: Array) -> tuple[Array, int]:
+    """Solve ``(I + diag(d) H) x = rhs`` (:func:`_factorise`); the sign of its determinant."""
+    fac = _factorise(h, d, row_size)
+    return _factor_solve(fac, h, rhs), fac.sign
 
 
 def _jacobian_sign(h: Array, d: Array, row_size: Array | None) -> int:
