@@ -55,7 +55,7 @@ from smartrotor.physics.hinge import (
     hinge_offset_from_feathering_axis,
 )
 from smartrotor.physics.solve.fet import FetWorkspace
-from smartrotor.physics.solve.system import PeriodicSystem, state_matrix
+from smartrotor.physics.solve.system import PeriodicSystem, SeparableForcing, state_matrix
 from smartrotor.physics.structure import drive
 from smartrotor.physics.structure.bender import (
     BenderModel,
@@ -578,11 +578,11 @@ class CoupledModel:
         load = self.piezo_load
         f, v, n_bias = condition.excitation_hz, condition.voltage_rms, condition.ac_bias
 
-        def forcing(t: Array) -> Array:
-            s1, s2 = drive.ac_bias_signals(t, v, n_bias, f)
-            return np.outer(s1, load[0]) + np.outer(s2, load[1])
+        def signals(t: Array) -> Array:
+            return np.column_stack(drive.ac_bias_signals(t, v, n_bias, f))
 
-        system = dataclasses.replace(self.system, forcing=forcing, period=1.0 / f)
+        system = dataclasses.replace(self.system, forcing=SeparableForcing(signals, load),
+                                     period=1.0 / f)
         return dataclasses.replace(self, system=system, condition=condition)
 
     def with_friction(self, mu: float | None = None) -> CoupledModel:

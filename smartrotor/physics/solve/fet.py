@@ -44,7 +44,7 @@ from numpy.typing import NDArray
 from scipy.linalg import lapack
 
 from smartrotor.errors import InputError
-from smartrotor.physics.solve.system import PeriodicSystem
+from smartrotor.physics.solve.system import PeriodicSystem, SeparableForcing
 
 Array = NDArray[np.float64]
 
@@ -482,12 +482,18 @@ def _load_vector(system: PeriodicSystem, mesh: TimeMesh) -> Array:
     ne, p = mesh.n_elements, mesh.order
     t, w, L, _ = mesh.quadrature()
     b = np.zeros((ne, p, n + m))
-    parts = [(slice(0, n), system.force(t.ravel()).reshape(ne, -1, n))]
-    if m:
-        parts.append((slice(n, n + m), system.state_force(t.ravel()).reshape(ne, -1, m)))
     wl = (w[:, None] * L).T                                         # (node, gauss)
-    for cols, f in parts:
-        fe = np.matmul(wl, f)                                       # (element, node, dof)
+    forcing = system.forcing
+    if isinstance(forcing, SeparableForcing):
+        # element integrals of the signals, then times the loads (n_signals columns, not n)
+        s = np.asarray(forcing.signals(t.ravel()), dtype=float).reshape(ne, t.shape[1], -1)
+        parts = [(slice(0, n), np.matmul(wl, s) @ forcing.loads)]
+    else:
+        parts = [(slice(0, n), np.matmul(wl, system.force(t.ravel()).reshape(ne, -1, n)))]
+    if m and system.state_forcing is not None:
+        parts.append((slice(n, n + m),
+                      np.matmul(wl, system.state_force(t.ravel()).reshape(ne, -1, m))))
+    for cols, fe in parts:                                          # (element, node, dof)
         b[:, :, cols] = fe[:, :p]
         # the last node of element e-1 is the first of element e (periodically)
         b[1:, 0, cols] += fe[:-1, p]
@@ -1542,7 +1548,11 @@ def _solve_level(system: PeriodicSystem, mesh: TimeMesh, eps_relative: float,
             coarse.mesh.n_elements, coarse.friction_moment, eps_relative, "given")
     if fop.locked is None and fmesh.n_elements * fmesh.n_gauss * n_terms == v_lin.size:
         fop.locked = _locked_factors(h, n_terms, fmesh)
-    locked = _locked_moments(v_lin, h, law.magnitude, n_terms, fmesh, fop.locked)
+    # the last solution kept is of equations where the joint slides somewhere: if these are
+    # the same equations, the whole-cycle stick test need not be made again
+    repeat = fop.repeat(v_lin, law.magnitude, width)
+    locked = None if repeat is not None else _locked_moments(v_lin, h, law.magnitude, n_terms,
+                                                             fmesh, fop.locked)
     stable = True
     width_moments = None
     if locked is not None:
@@ -1550,7 +1560,6 @@ def _solve_level(system: PeriodicSystem, mesh: TimeMesh, eps_relative: float,
         phi, converged, iterations, res = locked, True, 0, 0.0
         eps = eps_relative * max(float(np.max(np.abs(v_lin))), 1e-300)
     else:
-        repeat = fop.repeat(v_lin, law.magnitude, width)
         if repeat is not None:
             # the same equations as the last solve on this operator: its solution, checked
             # (Newton from it takes no step)

@@ -64,6 +64,30 @@ class FrictionTerm(Protocol):
 
 
 @dataclass(frozen=True)
+class SeparableForcing:
+    """A forcing made of scalar signals times fixed load vectors: ``f(t) = S(t) @ loads``.
+
+    The FET load vector of such a forcing is formed from the signals' element integrals
+    (``n_signals`` columns) instead of the ``n`` columns of the forcing; called, it is the
+    forcing itself.
+
+    Attributes
+    ----------
+    signals : callable
+        ``S(t)``: times (k,) -> (k, n_signals), e.g. the two sheet voltages of the bender [V].
+    loads : ndarray, shape (n_signals, n)
+        Generalised force per unit of each signal (e.g. [N m/V] on the flap DOF).
+    """
+
+    signals: Callable[[Array], Array]
+    loads: Array
+
+    def __call__(self, t: Array) -> Array:
+        """Return the forcing at times ``t`` (k,) as a (k, n) array."""
+        return self.signals(t) @ self.loads
+
+
+@dataclass(frozen=True)
 class PeriodicSystem:
     """Linear periodic system with optional first-order states and Coulomb friction.
 
@@ -72,7 +96,8 @@ class PeriodicSystem:
     M, C, K : ndarray, shape (n, n)
         Mass, damping and stiffness of the second-order DOFs.
     forcing : callable
-        ``f(t)`` for an array of times (k,) returning (k, n) generalised forces.
+        ``f(t)`` for an array of times (k,) returning (k, n) generalised forces (a
+        :class:`SeparableForcing` if it is signals times fixed loads).
     period : float
         Period T of the forcing [s].
     A, Bq, Bv : ndarray, shapes (m, m), (m, n), (m, n)

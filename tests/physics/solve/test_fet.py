@@ -19,7 +19,7 @@ from smartrotor.physics.solve.fet import (
     solve_periodic,
 )
 from smartrotor.physics.solve.marching import solve_marching
-from smartrotor.physics.solve.system import PeriodicSystem
+from smartrotor.physics.solve.system import PeriodicSystem, SeparableForcing
 
 
 def exact_harmonic(system, omega, force_amplitude):
@@ -380,3 +380,22 @@ def test_inverse_law_start_of_a_finer_mesh_reaches_the_continuations_solution(ra
         assert predicted.converged and continued.converged
         scale = np.max(np.abs(continued.q))
         assert np.max(np.abs(predicted.q - continued.q)) < 1e-10 * scale
+
+
+def test_separable_forcing_gives_the_load_vector_of_its_values():
+    # reference: the same forcing as a plain function of time (the quadrature of f(t) itself);
+    # signals times fixed loads are integrated per signal instead (the element integrals of S(t))
+    system, omega, f0 = random_linear_system(np.random.default_rng(7))
+    f1 = np.random.default_rng(8).normal(size=f0.size)
+
+    def signals(t):
+        return np.column_stack([np.cos(omega * t), np.sin(2 * omega * t) ** 2])
+
+    loads = np.vstack([f0, f1])
+    separable = dataclasses.replace(system, forcing=SeparableForcing(signals, loads))
+    plain = dataclasses.replace(system, forcing=lambda t: signals(t) @ loads)
+    t = np.linspace(0.0, system.period, 7)
+    assert np.array_equal(separable.force(t), plain.force(t))
+    a, b = solve_fet(separable), solve_fet(plain)
+    assert np.max(np.abs(a.q - b.q)) < 1e-12 * np.max(np.abs(b.q))
+    assert np.max(np.abs(a.x - b.x)) < 1e-12 * np.max(np.abs(b.x))
