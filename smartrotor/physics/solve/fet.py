@@ -828,11 +828,10 @@ def _gather_influence(h0: Array, n_terms: int, mesh: TimeMesh) -> Array:
     product).
     """
     ne, ng = mesh.n_elements, mesh.n_gauss
-    kk, ee, gg = (a.ravel() for a in np.meshgrid(np.arange(n_terms), np.arange(ne),
-                                                 np.arange(ng), indexing="ij"))
-    rows = kk[:, None] * ne * ng + np.mod(ee[:, None] - ee[None, :], ne) * ng + gg[:, None]
-    cols = kk[None, :] * ng + gg[None, :]
-    return h0[rows, cols]
+    blocks = h0.reshape(n_terms, ne, ng, n_terms, ng)               # (k, e - e', g, k', g')
+    shift = np.mod(np.arange(ne)[:, None] - np.arange(ne)[None, :], ne)
+    h = blocks[:, shift].transpose(0, 1, 3, 4, 2, 5)                 # (k, e, g, k', e', g')
+    return np.ascontiguousarray(h).reshape(n_terms * ne * ng, n_terms * ne * ng)
 
 
 def _friction_response(resp0: Array, phi: Array, n_terms: int, mesh: TimeMesh,
@@ -1165,14 +1164,20 @@ def _identity_pivots(n: int) -> Array:
     return np.arange(n, dtype=np.int32)
 
 
-def _lu(jac: Array) -> tuple[Array, Array, int]:
-    """LU factors of a square matrix and the sign of its determinant (0 if singular)."""
-    lu, piv, info = lapack.dgetrf(jac)
+def _lu(jac: Array) -> tuple[Array, Array, int, int]:
+    """LU factors of a square matrix, in place, and the sign of its determinant (0: singular).
+
+    ``jac`` is overwritten.  LAPACK works on arrays stored by columns: one stored by rows is
+    factorised as its transpose (the same determinant), saving the copy; the last value returned
+    is ``trans`` for ``dgetrs`` (1: the factors are those of ``jac.T``).
+    """
+    trans = 0 if jac.flags.f_contiguous else 1
+    lu, piv, info = lapack.dgetrf(jac if trans == 0 else jac.T, overwrite_a=True)
     if info > 0:
-        return lu, piv, 0
+        return lu, piv, 0, trans
     swaps = int(np.count_nonzero(piv != _identity_pivots(len(piv))))
     sign = -1 if (swaps + int(np.count_nonzero(lu.diagonal() < 0))) % 2 else 1
-    return lu, piv, sign
+    return lu, piv, sign, trans
 
 
 @dataclass(frozen=True)
@@ -1182,10 +1187,11 @@ class _Factors:
     active: Array
     inactive: Array
     d: Array
-    jac: Array | None           # the condensed block (None: no active point)
-    lu: Array | None
+    jac: Array | None           # the condensed block if singular (else None)
+    lu: Array | None            # (None: no active point)
     piv: Array | None
     sign: int                   # of the determinant (0: singular, solved by least squares)
+    trans: int = 0              # the factors are those of the block's transpose (1)
 
 
 def _factorise(h: Array, d: Array, row_size: Array) -> _Factors:
@@ -1201,14 +1207,17 @@ def _factorise(h: Array, d: Array, row_size: Array) -> _Factors:
     a, f, jac = _condensed(h, d, row_size)
     if jac is None:
         return _Factors(a, f, d, None, None, None, 1)
-    lu, piv, sign = _lu(jac)
-    return _Factors(a, f, d, jac, lu, piv, sign)
+    lu, piv, sign, trans = _lu(jac)
+    if sign == 0:                               # singular: the block again, for least squares
+        jac = _condensed(h, d, row_size)[2]
+        return _Factors(a, f, d, jac, lu, piv, 0, trans)
+    return _Factors(a, f, d, None, lu, piv, sign, trans)
 
 
 def _factor_solve(fac: _Factors, h: Array, rhs: Array) -> Array:
     """Solve ``(I + diag(d) H) x = rhs`` with the factors of :func:`_factorise`."""
     x = np.array(rhs, dtype=float)
-    if fac.jac is None:
+    if fac.lu is None:
         return x
     a, f, d = fac.active, fac.inactive, fac.d
     if f.size:
@@ -1225,7 +1234,7 @@ def _factor_solve(fac: _Factors, h: Array, rhs: Array) -> Array:
     if fac.sign == 0:
         x[a] = np.linalg.lstsq(fac.jac, r, rcond=None)[0]
     else:
-        x[a] = lapack.dgetrs(fac.lu, fac.piv, r)[0]
+        x[a] = lapack.dgetrs(fac.lu, fac.piv, r, trans=fac.trans)[0]
     return x
 
 
