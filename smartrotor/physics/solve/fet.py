@@ -109,9 +109,8 @@ class TimeMesh:
         return np.arange(self.n_nodes) * self.h / self.order
 
     def connectivity(self) -> Array:
-        """(n_elements, order + 1) global node index of each element node."""
-        e = np.arange(self.n_elements)[:, None] * self.order + np.arange(self.order + 1)[None, :]
-        return e % self.n_nodes
+        """(n_elements, order + 1) global node index of each element node (read-only)."""
+        return _connectivity(self.n_elements, self.order)
 
     def quadrature(self) -> tuple[Array, Array, Array, Array]:
         """Return Gauss times (n_el, n_g), weights [s], basis L and dL/dt [1/s] (read-only)."""
@@ -121,6 +120,14 @@ class TimeMesh:
     def scalar_matrices(self) -> tuple[sp.csr_matrix, sp.csr_matrix, sp.csr_matrix]:
         """Global ``Mt = int L L``, ``Dt = int L L'``, ``St = int L' L'`` (sparse)."""
         return _scalar_matrices(self.period, self.n_elements, self.order, self.n_gauss)
+
+
+@lru_cache(maxsize=128)
+def _connectivity(n_elements: int, order: int) -> Array:
+    e = np.arange(n_elements)[:, None] * order + np.arange(order + 1)[None, :]
+    e %= n_elements * order
+    e.flags.writeable = False
+    return e
 
 
 @lru_cache(maxsize=128)
