@@ -550,7 +550,8 @@ def _rotor_from_text(text: str, file: str, source_file: str) -> Rotor:
     same object and costs no YAML or unit parsing; an edited file is parsed anew.
     """
     try:
-        data = yaml.safe_load(text)
+        # libyaml's safe loader when PyYAML has it (the same safe constructors, 10x faster)
+        data = yaml.load(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""

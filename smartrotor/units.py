@@ -10,14 +10,17 @@ stored in radians, rotor speeds in rad/s.
 ``mil`` is an angle, so the token is rewritten to ``thou`` before parsing.
 
 This module also owns the reading of yes/no flags (:func:`yes_no`), which run sheets, tables and
-the command line share.  pint is imported on first use (it costs ~0.2 s).
+the command line share.  pint is imported on first use (it costs ~0.5 s), and its parsed
+definitions are kept in a disk cache between processes (:func:`registry`).
 """
 
 from __future__ import annotations
 
 import math
+import os
 import re
 from functools import lru_cache
+from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -122,11 +125,49 @@ def yes_no(value: Any) -> bool | None:
     return None
 
 
+#: environment variable naming the folder of the unit registry's cache ("off": no cache)
+UNIT_CACHE_ENV = "SMARTROTOR_UNIT_CACHE"
+
+
+def unit_cache_folder() -> Path | None:
+    """Folder where pint's parsed unit definitions are kept between processes (None: not kept).
+
+    Building pint's registry parses its definitions file, 0.6-1.3 s on the 2-core reference
+    machine, which every process that reads a configuration (each pipeline job, ``smartrotor
+    predict``) would pay; from the cache it takes 0.06 s.  The folder is ``$SMARTROTOR_UNIT_CACHE``
+    if set (``off`` for none), else ``smartrotor/pint-<version>`` in the user's cache directory.
+    """
+    import pint
+    import platformdirs
+
+    setting = os.environ.get(UNIT_CACHE_ENV, "").strip()
+    if setting.lower() in ("off", "0", "no", "false", "none"):
+        return None
+    base = Path(setting) if setting else platformdirs.user_cache_path("smartrotor",
+                                                                      appauthor=False)
+    return base / f"pint-{pint.__version__}"
+
+
 @lru_cache(maxsize=1)
 def registry() -> pint.UnitRegistry:
-    """Return the package-wide unit registry (created once)."""
+    """Return the package-wide unit registry (created once per process).
+
+    pint's parsed definitions are cached on disk (:func:`unit_cache_folder`).  The cache is an
+    optimisation only: if it cannot be written or read (a read-only home on a cluster node, a
+    file another process is still writing, a truncated file), the registry is built from the
+    definitions, and a cache file that could not be read is removed so that the next process
+    writes it again.  The units are pint's either way.
+    """
     import pint
 
+    folder = unit_cache_folder()
+    if folder is not None:
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+            return pint.UnitRegistry(autoconvert_offset_to_baseunit=True, cache_folder=folder)
+        except Exception:  # noqa: BLE001 - any failure of the cache means: build without it
+            for stale in folder.glob("*.pickle"):
+                stale.unlink(missing_ok=True)
     return pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
 
 

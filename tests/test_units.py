@@ -49,3 +49,52 @@ def test_parse_quantity_with_and_without_unit():
     assert parse_quantity("0.002", "m") == 0.002
     with pytest.raises(InputError):
         parse_quantity("fast", "m")
+
+
+@pytest.fixture
+def fresh_registry(monkeypatch, tmp_path):
+    """The unit registry rebuilt with its disk cache in ``tmp_path`` (and restored after)."""
+    from smartrotor import units
+
+    monkeypatch.setenv(units.UNIT_CACHE_ENV, str(tmp_path))
+    units.registry.cache_clear()
+    yield tmp_path
+    units.registry.cache_clear()
+
+
+CASES = [(54, "mil", "m"), (900, "rpm", "rad/s"), (6, "lbf*in", "N*m"), (-274, "pm/V", "m/V")]
+
+
+def test_unit_cache_gives_the_units_of_a_registry_built_without_it(fresh_registry):
+    # reference: the exact definitions in test_to_si_exact_definitions, through the registry
+    # first built (writing the cache) and then read back from it
+    from smartrotor import units
+
+    written = [to_si(*case) for case in CASES]
+    assert list(fresh_registry.glob("pint-*/*.pickle"))       # the cache was written
+    units.registry.cache_clear()
+    assert [to_si(*case) for case in CASES] == written
+    assert written[0] == pytest.approx(54 * 25.4e-6, rel=1e-12)
+
+
+def test_unreadable_unit_cache_falls_back_and_is_rewritten(fresh_registry):
+    # a truncated cache file (a process killed while writing it) must not break unit parsing
+    from smartrotor import units
+
+    to_si(1.0, "in", "m")
+    for cached in fresh_registry.glob("pint-*/*.pickle"):
+        cached.write_bytes(cached.read_bytes()[:20])
+    units.registry.cache_clear()
+    assert to_si(1.0, "in", "m") == pytest.approx(0.0254, rel=1e-12)
+    units.registry.cache_clear()                  # the next process writes it again
+    assert to_si(2.0, "in", "m") == pytest.approx(0.0508, rel=1e-12)
+    assert all(p.stat().st_size > 20 for p in fresh_registry.glob("pint-*/*.pickle"))
+
+
+def test_unit_cache_can_be_switched_off(fresh_registry, monkeypatch):
+    from smartrotor import units
+
+    monkeypatch.setenv(units.UNIT_CACHE_ENV, "off")
+    units.registry.cache_clear()
+    assert units.unit_cache_folder() is None
+    assert to_si(1.0, "ft", "m") == pytest.approx(0.3048, rel=1e-12)
