@@ -45,6 +45,8 @@ class Prediction:
     ``stable`` is False if the linear coupled system has a growing mode (flutter,
     ``max_growth_rate_1_per_s`` > 0) or the periodic solution with friction is unstable
     (``periodic_orbit_stable`` False); either way the response would not be observed.
+    ``flap_phase_deg`` is NaN (JSON null, a blank CSV cell) when hinge friction holds the flap
+    for the whole cycle: its amplitude is then round-off (~1e-16 deg) and has no phase.
     """
 
     flap_amplitude_deg: float
@@ -265,7 +267,8 @@ def _prediction(model: CoupledModel, sol, solver: str) -> Prediction:
     mesh = getattr(sol, "mesh", None)
     return Prediction(
         flap_amplitude_deg=math.degrees(abs(delta1)),
-        flap_phase_deg=_phase_deg(delta1, drive_ref),
+        flap_phase_deg=math.nan if getattr(sol, "stuck", False) else _phase_deg(delta1,
+                                                                                drive_ref),
         flap_half_peak_to_peak_deg=math.degrees(0.5 * (delta_t.max() - delta_t.min())),
         steady_thrust_per_blade_N=float(thrust),
         root_vertical_shear_amplitude_N=float(abs(loads[0])),

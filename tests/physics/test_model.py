@@ -321,3 +321,16 @@ def test_friction_results_do_not_depend_on_the_previous_point(froude):
         a_warm = abs(model.delta_row @ warm.harmonic("q", 1))
         a_cold = abs(model.delta_row @ cold.harmonic("q", 1))
         assert a_warm == pytest.approx(a_cold, rel=1e-10)
+
+
+def test_a_flap_held_for_the_whole_cycle_has_no_phase():
+    # reference: the exact Coulomb solution of a joint that never slips (the flap does not
+    # move, its first harmonic is round-off); a phase of round-off must not be reported
+    from smartrotor.fileio import to_plain
+
+    held = predict("mach", rpm=2000, harmonic=1, voltage_rms=10, collective_deg=6, ac_bias=3)
+    moving = predict("mach", rpm=2000, harmonic=1, voltage_rms=95, collective_deg=6, ac_bias=3)
+    assert held.converged and held.flap_amplitude_deg < 1e-12 * moving.flap_amplitude_deg
+    assert math.isnan(held.flap_phase_deg)
+    assert to_plain(held.to_dict())["flap_phase_deg"] is None        # JSON null
+    assert math.isfinite(moving.flap_phase_deg)
