@@ -1160,14 +1160,14 @@ def _condensed(h: Array, d: Array, row_size: Array) -> tuple[Array, Array, Array
         f = np.flatnonzero(~active)
         jac = np.asarray(h)[a][:, a]             # rows, then columns: cheaper than h[ix]
         jac *= d[a][:, None]
-    diagonal = _identity_pivots(a.size)
+    diagonal = _indices(a.size)
     jac[diagonal, diagonal] += 1.0              # (jac may be stored by columns)
     return a, f, jac
 
 
 @lru_cache(maxsize=64)
-def _identity_pivots(n: int) -> Array:
-    """``0, 1, ..., n - 1`` (LAPACK's pivots without a row exchange; diagonal indices)."""
+def _indices(n: int) -> Array:
+    """``0, 1, ..., n - 1`` (int32): diagonal indices, and LAPACK's pivots of no row exchange."""
     return np.arange(n, dtype=np.int32)
 
 
@@ -1182,7 +1182,7 @@ def _lu(jac: Array) -> tuple[Array, Array, int, int]:
     lu, piv, info = lapack.dgetrf(jac if trans == 0 else jac.T, overwrite_a=True)
     if info > 0:
         return lu, piv, 0, trans
-    swaps = int(np.count_nonzero(piv != _identity_pivots(len(piv))))
+    swaps = int(np.count_nonzero(piv != _indices(len(piv))))
     sign = -1 if (swaps + int(np.count_nonzero(lu.diagonal() < 0))) % 2 else 1
     return lu, piv, sign, trans
 
@@ -1255,8 +1255,7 @@ def _jacobian_sign(h: Array, d: Array, row_size: Array | None) -> int:
     """Sign of ``det(I + diag(d) H)`` from the factors of its condensed block."""
     if row_size is None:
         row_size = np.max(np.abs(np.asarray(h)), axis=1)
-    _, _, jac = _condensed(h, d, row_size)
-    return 1 if jac is None else _lu(jac)[2]
+    return _factorise(h, d, row_size).sign
 
 
 def _locked_factors(h: Array, n_terms: int, mesh: TimeMesh) -> tuple:
@@ -1398,9 +1397,9 @@ def _predict_moments(v_lin: Array, h: Array, law: _Friction, phi: Array, eps: fl
     linearised at the moment held: the row ``(I + diag(d) H) dphi = d (v - sgn^-1(phi/|h_f|))``
     with ``d = |h_f| sgn'(sgn^-1(phi/|h_f|))``; elsewhere the row of the direct Newton step.  The
     Newton iterations of the direct form then start from its result at the mesh's width.
-    On the 100-point friction sweep of ``benchmarks/`` this replaces the continuation from three
-    times the width (4 324 Newton iterations on the finer meshes) by 2 309 iterations, reaching
-    the same solutions (to 8e-12 of the Coulomb limit).
+    On the 100-point friction sweep of ``benchmarks/`` the finer meshes took 4 324 Newton
+    iterations by the continuation from three times the width and take 2 251 this way (the steps
+    of this function counted), reaching the same solutions (predictions equal to 1.1e-11).
     """
     s = phi * law.inverse
     hold = np.abs(s) < _HOLDING
