@@ -5,8 +5,6 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-import numpy as np
-
 from smartrotor.cli._common import add_json_flag, finite_float
 
 
@@ -43,6 +41,8 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         holds fewer than two whole revolutions, a revolution has too few samples for the n/rev
         asked (``2·n_max + 1``), or a tone is asked beyond what the record resolves.
     """
+    import numpy as np
+
     from smartrotor.errors import InputError, RecordError
     from smartrotor.records.registry import read_record
     from smartrotor.signal import harmonics as hm

@@ -7,7 +7,7 @@ import warnings
 from typing import Any
 
 from smartrotor.cli._common import add_json_flag, finite_float
-from smartrotor.physics.condition import COUPLINGS, ENVIRONMENTS, FLAP_LOADS
+from smartrotor.physics import COUPLINGS, ENVIRONMENTS, FLAP_LOADS
 from smartrotor.physics.solve import SOLVERS
 
 

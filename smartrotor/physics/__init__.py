@@ -6,3 +6,9 @@
 point ``predict(rotor, condition) -> Prediction``).  Inputs are a :class:`~smartrotor.config.Rotor`
 and a test point; outputs are numbers in SI units.
 """
+
+#: the switches of :class:`~smartrotor.physics.condition.Condition` (here, so that the command
+#: line can list them without importing the model: ``smartrotor --help`` imports no numpy)
+COUPLINGS = ("full", "none", "aero", "inertial")
+FLAP_LOADS = ("full", "lift", "moment")
+ENVIRONMENTS = ("hover", "vacuum")

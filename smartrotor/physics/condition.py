@@ -19,11 +19,10 @@ from dataclasses import dataclass
 
 from smartrotor.config import Rotor
 from smartrotor.errors import InputError
+from smartrotor.physics import COUPLINGS, ENVIRONMENTS, FLAP_LOADS
 from smartrotor.units import METRE_PER_MIL, rpm_to_rad_s
 
-COUPLINGS = ("full", "none", "aero", "inertial")
-FLAP_LOADS = ("full", "lift", "moment")
-ENVIRONMENTS = ("hover", "vacuum")
+__all__ = ["COUPLINGS", "ENVIRONMENTS", "FLAP_LOADS", "Condition", "Overrides", "operating_point"]
 
 
 @dataclass(frozen=True)

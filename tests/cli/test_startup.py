@@ -17,6 +17,8 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 HEAVY = ("scipy.signal", "matplotlib", "h5py", "snakemake")
+# nor do the parsers need the numerical or configuration libraries (0.2 s of the help's 0.4 s)
+NUMERICAL = {"numpy", "scipy", "yaml", "pint", "pandas"}
 
 # run the entry point as `python -m` does, then list what is loaded (after a marker on stderr)
 PROBE = """
@@ -52,15 +54,18 @@ def test_help_imports_no_heavy_library():
     names, out = loaded_modules("--help")
     assert "usage: smartrotor" in out and "predict" in out
     assert heavy(names) == []
+    assert not NUMERICAL & names
     # every subcommand's parser was built (their modules were imported)
     assert {"smartrotor.cli.predict_cmd", "smartrotor.cli.damping_cmd"} <= names
 
 
-@pytest.mark.parametrize("command", ["predict", "damping", "modes"])
+@pytest.mark.parametrize("command", ["config", "aero", "bender", "modes", "hover", "predict",
+                                     "damping", "harmonics", "check", "identify"])
 def test_subcommand_help_imports_no_heavy_library(command):
     names, out = loaded_modules(command, "--help")
     assert f"usage: smartrotor {command}" in out
     assert heavy(names) == []
+    assert not NUMERICAL & names
 
 
 def test_the_model_imports_no_heavy_library():
@@ -77,3 +82,4 @@ def test_the_check_can_fail():
     # the same probe around an import that does load one lists it
     names, _ = loaded_modules(run="import scipy.signal")
     assert "scipy.signal" in heavy(names)
+    assert "numpy" in names
