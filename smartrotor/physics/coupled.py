@@ -581,8 +581,8 @@ class CoupledModel:
         def signals(t: Array) -> Array:
             return np.column_stack(drive.ac_bias_signals(t, v, n_bias, f))
 
-        system = dataclasses.replace(self.system, forcing=SeparableForcing(signals, load),
-                                     period=1.0 / f)
+        forcing = SeparableForcing(signals, load, ("ac-bias", float(v), float(n_bias), float(f)))
+        system = dataclasses.replace(self.system, forcing=forcing, period=1.0 / f)
         return dataclasses.replace(self, system=system, condition=condition)
 
     def with_friction(self, mu: float | None = None) -> CoupledModel:

@@ -269,6 +269,8 @@ def test_friction_sweep_equals_cold_predictions(mach):
     # round-off, including the mesh the refinement settles on
     points = [dict(rpm=2000, harmonic=n, voltage_rms=v, collective_deg=6, ac_bias=3)
               for n in (2, 4) for v in (20, 35, 50, 95)]
+    # a point again at once and after others (the load vectors kept for a drive, fet.py)
+    points += [points[-1], points[0], points[0]]
     sweep = predict_sweep(mach, points)
     for point, p in zip(points, sweep, strict=True):
         cold = quiet(rotor=mach, cache=ModelCache(), **point)

@@ -508,6 +508,20 @@ def _load_vector(system: PeriodicSystem, mesh: TimeMesh) -> Array:
     return b.ravel()
 
 
+def _forcing_key(system: PeriodicSystem) -> tuple | None:
+    """Return a value equal for systems with equal FET load vectors on a mesh (None: unknown).
+
+    The key of a :class:`SeparableForcing` that has one, and no state forcing: the same drive
+    on the same (period, mesh) -- a point predicted again, or the identification varying the
+    friction coefficient -- then reuses the load vector formed for it instead of integrating
+    the signals again.
+    """
+    forcing = system.forcing
+    if system.state_forcing is not None or not isinstance(forcing, SeparableForcing):
+        return None
+    return forcing.key()
+
+
 def _friction_operators(system: PeriodicSystem, mesh: TimeMesh) -> tuple[sp.csc_matrix,
                                                                            sp.csr_matrix]:
     """Load and rate operators of the friction terms at the Gauss points.
@@ -604,11 +618,21 @@ class FrictionOperator:
     last: _LastSolution | None = None
     harmonic0: Array | None = None
     selectors: Array | None = None
+    last_rates: tuple | None = None
+
+    def linear_rates(self, y_lin: Array) -> Array:
+        """:meth:`rates` of a linear response; kept for the last one (the same array again)."""
+        if self.last_rates is not None and self.last_rates[0] is y_lin:
+            return self.last_rates[1]
+        v = self.rates(y_lin)
+        self.last_rates = (y_lin, v)
+        return v
 
     def repeat(self, v_lin: Array, magnitude: Array, width: float | None) -> _LastSolution | None:
         """Return the last solution if these are exactly its equations (else None)."""
         last = self.last
-        if (last is not None and last.width == width and np.array_equal(last.v_lin, v_lin)
+        if (last is not None and last.width == width
+                and (last.v_lin is v_lin or np.array_equal(last.v_lin, v_lin))
                 and np.array_equal(last.magnitude, magnitude)):
             return last
         return None
@@ -641,6 +665,9 @@ class FetOperator:
         Built on the first solve with friction.
     last_load, last_response : ndarray or None
         The last load vector solved for and its response (see :meth:`response`).
+    last_forcing : tuple or None
+        The key of the forcing ``last_load`` was formed from, if it has one
+        (:func:`_forcing_key`).
     """
 
     mesh: TimeMesh
@@ -648,6 +675,7 @@ class FetOperator:
     friction: FrictionOperator | None = None
     last_load: Array | None = None
     last_response: Array | None = None
+    last_forcing: tuple | None = None
 
     def response(self, b: Array) -> Array | None:
         """``J^-1 b`` if ``b`` is exactly the last load solved for (None otherwise).
@@ -656,7 +684,8 @@ class FetOperator:
         (identification of ``mu``) or a point is predicted again; the solve is then skipped, and
         its result is the one it would give (the same arithmetic on the same numbers).
         """
-        if self.last_load is not None and np.array_equal(self.last_load, b):
+        if self.last_load is not None and (self.last_load is b
+                                           or np.array_equal(self.last_load, b)):
             return self.last_response
         return None
 
@@ -1545,14 +1574,17 @@ def _solve_level(system: PeriodicSystem, mesh: TimeMesh, eps_relative: float,
     """
     n, m = system.n, system.m
     op = _operator(system, mesh, workspace)
-    b = _load_vector(system, mesh)
+    key = _forcing_key(system)
+    b = (op.last_load if key is not None and op.last_forcing == key
+         else _load_vector(system, mesh))
     y_lin = _linear_response(system, op, b)
+    op.last_forcing = key                       # `last_load` is (equal to) `b` now
     if not system.friction:
         return _solution(mesh, y_lin, n, m, True, 0, 0.0)
     fop = op.friction
     fmesh, h = fop.mesh, fop.influence
     n_terms = len(system.friction)
-    v_lin = fop.rates(y_lin)
+    v_lin = fop.linear_rates(y_lin)
     law = _Friction(system.friction, fmesh.n_elements * fmesh.n_gauss)
     width = reference = coarse_phi = None
     if coarse is not None and len(coarse.friction_eps) == n_terms:

@@ -19,7 +19,7 @@ time-invariant, so the period is that of the excitation, a whole harmonic of the
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Hashable
 from dataclasses import dataclass, field
 from typing import Protocol
 
@@ -77,14 +77,26 @@ class SeparableForcing:
         ``S(t)``: times (k,) -> (k, n_signals), e.g. the two sheet voltages of the bender [V].
     loads : ndarray, shape (n_signals, n)
         Generalised force per unit of each signal (e.g. [N m/V] on the flap DOF).
+    signals_key : hashable, optional
+        A value that identifies the signals: two forcings whose keys are equal (and not None)
+        have the same signals (e.g. ``("ac-bias", v_rms, N, f)``).  With it a solver may reuse
+        the load vector it formed for the same forcing (:meth:`key`); None: never reused.
     """
 
     signals: Callable[[Array], Array]
     loads: Array
+    signals_key: Hashable | None = None
 
     def __call__(self, t: Array) -> Array:
         """Return the forcing at times ``t`` (k,) as a (k, n) array."""
         return self.signals(t) @ self.loads
+
+    def key(self) -> tuple | None:
+        """Return a value equal for equal forcings (signals' key and loads); None if unknown."""
+        if self.signals_key is None:
+            return None
+        loads = np.asarray(self.loads, dtype=float)
+        return (self.signals_key, loads.shape, loads.tobytes())
 
 
 @dataclass(frozen=True)

@@ -399,3 +399,50 @@ def test_separable_forcing_gives_the_load_vector_of_its_values():
     a, b = solve_fet(separable), solve_fet(plain)
     assert np.max(np.abs(a.q - b.q)) < 1e-12 * np.max(np.abs(b.q))
     assert np.max(np.abs(a.x - b.x)) < 1e-12 * np.max(np.abs(b.x))
+
+
+def keyed_oscillator(amplitude, key_amplitude=None, load=1.0, magnitude=0.4):
+    # the friction oscillator driven through a SeparableForcing whose key names its amplitude
+    base = friction_oscillator(magnitude)
+    omega = 2 * np.pi / base.period
+    m0 = base.K[0, 0] * 0.15
+
+    def signals(t):
+        return amplitude * np.cos(omega * t)[:, None]
+
+    key = ("cosine", amplitude if key_amplitude is None else key_amplitude)
+    return dataclasses.replace(base, forcing=SeparableForcing(signals, np.array([[m0 * load]]),
+                                                              key))
+
+
+def test_load_vector_is_reused_only_for_an_equal_forcing_key():
+    # reference: each system solved in a fresh workspace (nothing reused).  In one shared
+    # workspace, drives A, B, A, then A with other loads: every solution equals its fresh solve,
+    # i.e. a load vector is never taken for another drive or other loads.
+    workspace = FetWorkspace()
+    systems = [keyed_oscillator(1.0), keyed_oscillator(0.7), keyed_oscillator(1.0),
+               keyed_oscillator(1.0, load=1.3)]
+    for system in systems:
+        shared = solve_periodic(system, workspace=workspace)
+        fresh = solve_periodic(system, workspace=FetWorkspace())
+        assert shared.mesh.n_elements == fresh.mesh.n_elements
+        assert np.max(np.abs(shared.q - fresh.q)) < 1e-12 * np.max(np.abs(fresh.q))
+    # the key is what is trusted: a forcing with another amplitude but A's key is given A's
+    # load (this is why keys must name every property of the signals)
+    solve_periodic(keyed_oscillator(1.0), workspace=workspace)
+    liar = solve_periodic(keyed_oscillator(0.7, key_amplitude=1.0), workspace=workspace)
+    honest = solve_periodic(keyed_oscillator(1.0), workspace=FetWorkspace())
+    assert np.max(np.abs(liar.q - honest.q)) < 1e-12 * np.max(np.abs(honest.q))
+
+
+def test_forcing_without_key_is_integrated_every_time():
+    # reference: a SeparableForcing without a key has no identity; two different drives in
+    # one workspace give their own (fresh) solutions
+    workspace = FetWorkspace()
+    for amplitude in (1.0, 0.7):
+        system = keyed_oscillator(amplitude)
+        system = dataclasses.replace(system, forcing=dataclasses.replace(system.forcing,
+                                                                          signals_key=None))
+        shared = solve_periodic(system, workspace=workspace)
+        fresh = solve_periodic(system, workspace=FetWorkspace())
+        assert np.max(np.abs(shared.q - fresh.q)) < 1e-12 * np.max(np.abs(fresh.q))
