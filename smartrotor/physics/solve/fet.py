@@ -953,6 +953,10 @@ _FLOOR_TOL = 1e-6   # residual accepted when the line search finds no descent (r
 _ROUNDOFF = 1e-11   # residual below which Newton's quadratic convergence has nothing to add
 _WARM_ITER = 20     # Newton iterations allowed from the last solution of the same equations
 _PREFER_COARSE = False
+#: residual to which a continuation stage on the way is solved: it is only the first guess of the
+#: next stage (ten times narrower), and the last stage is converged to round-off, so the stages
+#: need not be (on the 100-point sweep: first-mesh iterations 2 228 -> 1 613, same solutions)
+_STAGE_TOL = 1e-2
 
 
 def _peak_rate(v_lin: Array, h: Array, phi: Array) -> float:
@@ -1017,9 +1021,10 @@ def _solve_friction_from(v_lin: Array, h: Array, law: _Friction, eps_relative: f
         iterations += law.invertible
     last: tuple[Array, float] | None = None          # last converged (phi, eps)
     while True:
-        # a stage on the way is converged to `tol` only: it is a first guess of the next one
+        # a stage on the way is converged to _STAGE_TOL only: it is a first guess of the next one
         final = eps_final is not None and eps <= eps_final * (1 + 1e-9)
-        trial, converged, its, res, sign = _newton_friction(v_lin, h, law, phi, eps, tol,
+        trial, converged, its, res, sign = _newton_friction(v_lin, h, law, phi, eps,
+                                                            tol if final else max(tol, _STAGE_TOL),
                                                             max_iter, row_size,
                                                             polish=2 if final else 0)
         iterations += its
