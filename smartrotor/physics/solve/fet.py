@@ -1138,6 +1138,7 @@ def _newton_friction(v_lin: Array, h: Array, law: _Friction, phi: Array, eps: fl
     v, g, res = law.residual(v_lin, h, phi, eps)
     iterations = 0
     factors = None
+    blocks = _BlockCache()
     while True:
         converged = res < tol
         if converged and (res <= _ROUNDOFF or polish == 0):
@@ -1149,7 +1150,7 @@ def _newton_friction(v_lin: Array, h: Array, law: _Friction, phi: Array, eps: fl
             # O(tol) since, so each step still gains ~8 digits; the root is the residual's)
             step = _factor_solve(factors, h, -g)
         else:
-            factors = _factorise(h, magnitude * law.slope(v, eps), row_size)
+            factors = _factorise(h, magnitude * law.slope(v, eps), row_size, blocks)
             step, sign = _factor_solve(factors, h, -g), factors.sign
         iterations += 1
         if converged:                           # polishing: full steps while they help
@@ -1181,7 +1182,23 @@ def _active(d: Array, row_size: Array) -> Array:
     return d * row_size >= 1e-15
 
 
-def _condensed(h: Array, d: Array, row_size: Array) -> tuple[Array, Array, Array | None]:
+class _BlockCache:
+    """The last block ``H[a][:, a]`` gathered for one ``H`` (the iterations of one Newton solve).
+
+    Consecutive Newton iterations mostly keep the set of active points (on the 100-point sweep
+    of ``benchmarks/``: two thirds of the factorisations, three quarters on the finest meshes);
+    copying the block kept is cheaper than gathering it again from the whole of ``H``.
+    """
+
+    __slots__ = ("active", "block")
+
+    def __init__(self) -> None:
+        self.active: Array | None = None
+        self.block: Array | None = None
+
+
+def _condensed(h: Array, d: Array, row_size: Array,
+               cache: _BlockCache | None = None) -> tuple[Array, Array, Array | None]:
     """Active points, inactive points and the Jacobian block of the active ones."""
     active = _active(d, row_size)
     a = np.flatnonzero(active)
@@ -1192,7 +1209,13 @@ def _condensed(h: Array, d: Array, row_size: Array) -> tuple[Array, Array, Array
         jac = np.asarray(h) * d[:, None]
     else:
         f = np.flatnonzero(~active)
-        jac = np.asarray(h)[a][:, a]             # rows, then columns: cheaper than h[ix]
+        if (cache is not None and cache.active is not None and cache.active.size == a.size
+                and np.array_equal(cache.active, a)):
+            jac = cache.block.copy()
+        else:
+            jac = np.asarray(h)[a][:, a]         # rows, then columns: cheaper than h[ix]
+            if cache is not None:
+                cache.active, cache.block = a, jac.copy()
         jac *= d[a][:, None]
     diagonal = _indices(a.size)
     jac[diagonal, diagonal] += 1.0              # (jac may be stored by columns)
@@ -1235,7 +1258,8 @@ class _Factors:
     trans: int = 0              # the factors are those of the block's transpose (1)
 
 
-def _factorise(h: Array, d: Array, row_size: Array) -> _Factors:
+def _factorise(h: Array, d: Array, row_size: Array,
+               cache: _BlockCache | None = None) -> _Factors:
     """Condense ``I + diag(d) H`` onto the points that are near sticking and factorise it.
 
     Where the joint slides fast, the law is saturated and ``d = |h_f| sgn_eps'(v)`` (for
@@ -1245,7 +1269,7 @@ def _factorise(h: Array, d: Array, row_size: Array) -> _Factors:
     cent of the cycle on a sliding flap).  The determinant of the Jacobian is that of the
     condensed block (the other rows are the identity), so its sign comes with the factors.
     """
-    a, f, jac = _condensed(h, d, row_size)
+    a, f, jac = _condensed(h, d, row_size, cache)
     if jac is None:
         return _Factors(a, f, d, None, None, None, 1)
     lu, piv, sign, trans = _lu(jac)
@@ -1263,10 +1287,12 @@ def _factor_solve(fac: _Factors, h: Array, rhs: Array) -> Array:
     a, f, d = fac.active, fac.inactive, fac.d
     if f.size:
         da = d[a] if x.ndim == 1 else d[a][:, None]
-        if isinstance(h, _Influence) and x.ndim == 1:
+        if x.ndim == 1:
+            # the whole product with the inactive values (by FFT on an _Influence): cheaper
+            # than gathering the (a, f) block of H for one product
             xf = x.copy()
             xf[a] = 0.0
-            hx = (h @ xf)[a]                     # by FFT: no gather of the (a, f) block
+            hx = (h @ xf)[a]
         else:
             hx = h[a[:, None], f] @ x[f]
         r = rhs[a] - da * hx
