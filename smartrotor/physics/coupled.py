@@ -64,6 +64,7 @@ from smartrotor.physics.structure.bender import (
     bender_modes,
     bender_profile,
     depoling_check,
+    sheet_arrays,
 )
 from smartrotor.physics.structure.blade import BladeModel, blade_model, blade_modes, interpolation
 from smartrotor.physics.structure.fem import gauss_points, hermite
@@ -490,12 +491,16 @@ class ModelWorkspace:
         (:func:`smartrotor.physics.model.hover_trim_and_rows`).
     tip_twist_row : ndarray or None
         Elastic twist at the blade tip per blade modal coordinate [rad].
+    bender_sheets : tuple or None
+        The bender's sheets for the depoling check of every drive
+        (:func:`smartrotor.physics.structure.bender.sheet_arrays`).
     """
 
     fet: FetWorkspace = dataclasses.field(default_factory=FetWorkspace)
     stability: tuple[float, float] | None = None
     trim_rows: tuple | None = None
     tip_twist_row: Array | None = None
+    bender_sheets: tuple | None = None
 
 
 @dataclass(frozen=True)
@@ -574,7 +579,10 @@ class CoupledModel:
         if condition.structure_key() != self.condition.structure_key():
             raise InputError("with_drive changes only the drive; assemble a new model for "
                              "another rotor speed, collective, environment or switch")
-        _check_drive(self.rotor, condition)
+        ws = self.workspace
+        if ws.bender_sheets is None:
+            ws.bender_sheets = sheet_arrays(self.rotor)
+        drive.check_depoling(condition.voltage_rms, condition.ac_bias, *ws.bender_sheets)
         load = self.piezo_load
         f, v, n_bias = condition.excitation_hz, condition.voltage_rms, condition.ac_bias
 

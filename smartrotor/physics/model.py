@@ -13,6 +13,7 @@ drive the half peak-to-peak); phases are of that harmonic relative to the drive 
 
 from __future__ import annotations
 
+import cmath
 import math
 import multiprocessing
 import warnings
@@ -82,7 +83,7 @@ class Prediction:
 
 
 def _phase_deg(c: complex, ref: complex) -> float:
-    ang = math.degrees(np.angle(c) - np.angle(ref))
+    ang = math.degrees(cmath.phase(c) - cmath.phase(ref))
     return float((ang + 180.0) % 360.0 - 180.0) if ang != 180.0 else 180.0
 
 

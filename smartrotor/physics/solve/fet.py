@@ -265,7 +265,7 @@ class PeriodicSolution:
         """
         nodes, basis = _uniform_samples(self.mesh.n_elements, self.mesh.order, n_points)
         if row is not None:
-            return np.sum(basis * (self.q @ row)[nodes], axis=1)
+            return np.einsum("ka,ka->k", basis, (self.q @ row)[nodes])
         return np.einsum("ka,kan->kn", basis, self.q[nodes])
 
     def harmonic(self, values: str = "q", k: int = 1) -> Array:

@@ -282,7 +282,7 @@ def bender_profile(rotor: Rotor, bond_thickness: float = 0.0, bond_modulus: floa
     layers = b.layers
     frac = np.array([ly.length_fraction for ly in layers])
     breaks = np.unique(np.concatenate([[0.0, 1.0], frac])) * b.free_length
-    t, side, sig, dep = _layer_arrays(rotor)
+    t, side, sig, dep = sheet_arrays(rotor)
     e = np.array([mats[ly.material].youngs_modulus for ly in layers])
     rho = np.array([mats[ly.material].density for ly in layers])
     d31 = np.array([mats[ly.material].d31 for ly in layers])
@@ -608,8 +608,19 @@ def _half_peak_to_peak(per_volt: Array, v_rms: float, n: float, samples: int = 4
     return float(0.5 * (y.max() - y.min()))
 
 
-def _layer_arrays(rotor: Rotor) -> tuple[Array, Array, Array, Array]:
-    """Thickness [m], side (+1 top), signal (0 = S1) and depoling field [V/m] of each sheet."""
+def sheet_arrays(rotor: Rotor) -> tuple[Array, Array, Array, Array]:
+    """Return the bender's piezo sheets as arrays, for :func:`drive.check_depoling`.
+
+    Parameters
+    ----------
+    rotor : Rotor
+
+    Returns
+    -------
+    thickness, side, signal, depoling_field : ndarray
+        Per sheet: thickness [m], side of the shim (+1 top, -1 bottom), drive signal (0 = S1,
+        1 = S2) and the depoling field of its material [V/m].
+    """
     mats = rotor.materials
     layers = rotor.bender.layers
     return (np.array([ly.thickness for ly in layers]),
@@ -624,7 +635,7 @@ def depoling_check(rotor: Rotor, v_rms: float, ac_bias: float) -> Array:
     Needs the sheets only (not the laminate sections of :func:`bender_profile`), so it is cheap
     enough to run on every drive of an assembled model.
     """
-    return drive.check_depoling(v_rms, ac_bias, *_layer_arrays(rotor))
+    return drive.check_depoling(v_rms, ac_bias, *sheet_arrays(rotor))
 
 
 def static_performance(rotor: Rotor | str, v_rms: float | None = None,
