@@ -336,3 +336,14 @@ def test_a_flap_held_for_the_whole_cycle_has_no_phase():
     assert math.isnan(held.flap_phase_deg)
     assert to_plain(held.to_dict())["flap_phase_deg"] is None        # JSON null
     assert math.isfinite(moving.flap_phase_deg)
+
+
+def test_a_depoling_drive_is_refused_on_an_assembled_model(mach):
+    # reference: the paper's depoling limit (sec. V.C, 140 V on a 7.5-mil sheet); a new drive of
+    # an assembled model is checked with the sheets kept in its workspace, like a cold one
+    cache = ModelCache()
+    base = dict(rotor=mach, rpm=2000, excitation_hz=10, environment="vacuum", cache=cache)
+    assert quiet(**base, voltage_rms=95, ac_bias=3).converged
+    with pytest.raises(InputError, match="depol"):
+        predict(**base, voltage_rms=120, ac_bias=3)
+    assert quiet(**base, voltage_rms=60, ac_bias=3).converged
