@@ -772,17 +772,26 @@ def _operator(system: PeriodicSystem, mesh: TimeMesh,
     return op
 
 
-def _linear_response(system: PeriodicSystem, op: FetOperator, b: Array) -> Array:
-    """``y_lin = J^-1 b``; with friction, the friction operator is built on first use.
+def _linear_response(system: PeriodicSystem, op: FetOperator) -> Array:
+    """``y_lin = J^-1 b`` of the system's load ``b``; the friction operator built on first use.
 
+    The load vector is formed by :func:`_load_vector`, or is the operator's last one when the
+    system's forcing has the key of the forcing that one was formed from (:func:`_forcing_key`);
+    ``op.last_load``, ``op.last_forcing`` and ``op.last_response`` are then this system's.
     On a block-circulant operator the load and the unit moments of element 0 are solved in one
     batched call the first time (the influence matrix is gathered from those by time shifts).
     """
+    key = _forcing_key(system)
+    if key is not None and op.last_forcing == key:
+        b = op.last_load
+    else:
+        b = _load_vector(system, op.mesh)
     if not system.friction or op.friction is not None:
         y_lin = op.response(b)
         if y_lin is None:
             y_lin = op.solver.solve(b)
             op.last_load, op.last_response = b, y_lin
+        op.last_forcing = key                   # `last_load` is (equal to) `b`
         return y_lin
     n_terms = len(system.friction)
     mesh = op.mesh
@@ -806,7 +815,7 @@ def _linear_response(system: PeriodicSystem, op: FetOperator, b: Array) -> Array
     op.friction = FrictionOperator(
         fmesh, p_op, d_op, h, row_size, resp0, resp0_hat,
         selectors=np.array([np.asarray(fr.selector, dtype=float) for fr in system.friction]))
-    op.last_load, op.last_response = b, y_lin
+    op.last_load, op.last_response, op.last_forcing = b, y_lin, key
     return y_lin
 
 
@@ -1605,11 +1614,7 @@ def _solve_level(system: PeriodicSystem, mesh: TimeMesh, eps_relative: float,
     """
     n, m = system.n, system.m
     op = _operator(system, mesh, workspace)
-    key = _forcing_key(system)
-    b = (op.last_load if key is not None and op.last_forcing == key
-         else _load_vector(system, mesh))
-    y_lin = _linear_response(system, op, b)
-    op.last_forcing = key                       # `last_load` is (equal to) `b` now
+    y_lin = _linear_response(system, op)
     if not system.friction:
         return _solution(mesh, y_lin, n, m, True, 0, 0.0)
     fop = op.friction
@@ -1874,7 +1879,7 @@ def _friction_state(system: PeriodicSystem, mesh: TimeMesh,
                     workspace: FetWorkspace | None) -> tuple[FetOperator, Array]:
     """Operator (with its friction part) of a mesh and the frictionless rubbing rates."""
     op = _operator(system, mesh, workspace)
-    y_lin = _linear_response(system, op, _load_vector(system, mesh))
+    y_lin = _linear_response(system, op)
     return op, op.friction.rates(y_lin)
 
 

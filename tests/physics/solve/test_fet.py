@@ -446,3 +446,17 @@ def test_forcing_without_key_is_integrated_every_time():
         shared = solve_periodic(system, workspace=workspace)
         fresh = solve_periodic(system, workspace=FetWorkspace())
         assert np.max(np.abs(shared.q - fresh.q)) < 1e-12 * np.max(np.abs(fresh.q))
+
+
+def test_load_vector_kept_is_that_of_the_last_system_solved_on_the_operator():
+    # reference: fresh solves.  The friction sensitivity of another drive (B) solves B's load on
+    # the same operators in between; the next solve of A must not take B's load for A's
+    workspace = FetWorkspace()
+    a, b = keyed_oscillator(1.0), keyed_oscillator(0.7)
+    solve_periodic(a, workspace=workspace)
+    sol_b = solve_periodic(b, workspace=workspace)
+    solve_periodic(a, workspace=workspace)
+    magnitude_sensitivity(b, sol_b, workspace)
+    again = solve_periodic(a, workspace=workspace)
+    fresh = solve_periodic(a, workspace=FetWorkspace())
+    assert np.max(np.abs(again.q - fresh.q)) < 1e-12 * np.max(np.abs(fresh.q))
