@@ -1013,14 +1013,18 @@ def _solve_friction(v_lin: Array, h: Array, law: _Friction, eps_relative: float,
 def _solve_friction_from(v_lin: Array, h: Array, law: _Friction, eps_relative: float,
                          tol: float, max_iter: int, phi: Array, eps: float | None,
                          eps_final: float | None = None,
-                         row_size: Array | None = None) -> tuple:
+                         row_size: Array | None = None, stage_tol: float = _STAGE_TOL) -> tuple:
     """Newton iterations with continuation from ``phi`` at width ``eps`` (None: cold start).
 
     The continuation ends at ``eps_final`` if given, else at the fixed point
     ``eps = eps_relative * max|v|`` (:func:`_fix_width`).  The width shrinks tenfold per stage; a
     stage that fails is retried from the last converged solution with the step in ``log eps``
-    halved (down to 1/64 of a decade) before the continuation gives up.
+    halved (down to 1/64 of a decade) before the continuation gives up.  Stages on the way are
+    solved to ``stage_tol`` only; without ``eps_final`` the last stage is known only once solved,
+    and if it then does not reach ``tol`` the whole continuation is run again with every stage
+    solved to ``tol``.
     """
+    start = (phi, eps)
     peak = max(float(np.max(np.abs(v_lin))), 1e-300)
     floor = 1e-12 * peak
     iterations = 0
@@ -1033,7 +1037,7 @@ def _solve_friction_from(v_lin: Array, h: Array, law: _Friction, eps_relative: f
         # a stage on the way is converged to _STAGE_TOL only: it is a first guess of the next one
         final = eps_final is not None and eps <= eps_final * (1 + 1e-9)
         trial, converged, its, res, sign = _newton_friction(v_lin, h, law, phi, eps,
-                                                            tol if final else max(tol, _STAGE_TOL),
+                                                            tol if final else max(tol, stage_tol),
                                                             max_iter, row_size,
                                                             polish=2 if final else 0)
         iterations += its
@@ -1055,9 +1059,16 @@ def _solve_friction_from(v_lin: Array, h: Array, law: _Friction, eps_relative: f
         rate = max(_peak_rate(v_lin, h, phi), floor)
         if eps <= eps_relative * rate * (1 + 1e-6) or rate <= 10 * floor:
             if res > _ROUNDOFF:                       # the last stage: to round-off
-                phi, _, more, res, sign = _newton_friction(v_lin, h, law, phi, eps, tol,
-                                                           max_iter, row_size, sign)
+                phi, ok, more, res, sign = _newton_friction(v_lin, h, law, phi, eps, tol,
+                                                            max_iter, row_size, sign)
                 iterations += more
+                if not ok and stage_tol > tol:
+                    # solved to stage_tol on the way, it does not reach tol from there
+                    out = _solve_friction_from(v_lin, h, law, eps_relative, tol, max_iter,
+                                               *start, eps_final, row_size, stage_tol=tol)
+                    return out[:3] + (iterations + out[3],) + out[4:]
+                if not ok:
+                    return phi, eps, False, iterations, res, sign
             out = _fix_width(v_lin, h, law, phi, eps, eps_relative, tol, max_iter, row_size,
                              (res, sign))
             return out[:3] + (iterations + out[3],) + out[4:]
