@@ -709,7 +709,8 @@ class FetWorkspace:
     magnitudes).  It keeps the most recently used (period, mesh) operators, each with the
     friction influence matrices built for it and the last friction solution found on it (reused
     when exactly the same equations are solved again), and the unit-element matrices shared by
-    every period.
+    every period.  Not for use by several threads at once (what it keeps is replaced without
+    locks; :func:`smartrotor.physics.model.predict_sweep` parallelises with processes).
 
     Attributes
     ----------
