@@ -196,10 +196,11 @@ def test_every_validation_prediction_is_stable(all_records):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason="FET time-mesh refinement with stick-slip friction: the first harmonic "
-                          "changes by 1-3e-3 between 64, 128 and 256 elements at Mach 2000 rpm "
-                          "5/rev with a 40-mil arm (refine_tol 1e-3, max 128 elements); solver "
-                          "work of issue 17", strict=True)
 def test_every_validation_prediction_converges(all_records):
+    # issue 14: every prediction of the validation script converged (the FET refinement's own
+    # criterion, first harmonic of the flap to 1e-3 between successive meshes).  The last one
+    # to converge, Mach 2000 rpm 5/rev with a 40-mil arm, refines to 512 elements: its brief
+    # stick at each reversal converges at first order (changes -2.5e-3, +1.2e-3, +6.6e-4 from
+    # 64 to 512 elements)
     failed = [r["kwargs"] for r in all_records if r["converged"] is not True]
     assert not failed, failed

@@ -823,9 +823,10 @@ items were re-identified afterwards (docs/calibration.md), and no value was fitt
 the bands are unchanged. Rows that moved to pass: V2 (Froude 4/rev flap 5.07°, was 4.22°), V3
 2/rev, V3 5/rev, V5 4/rev and 5/rev and the V5 ratio (the per-blade reading), V12 (the 1–5/rev
 reading). All predictions are stable (a check, not a calibration: the flutter of the first model
-came from thin-airfoil flap loads, docs/calibration.md); one V12 point (40 mil, 5/rev) is reported
-not converged by the FET time-mesh refinement (its first harmonic changes by 1–3e-3 between 64,
-128 and 256 elements; solver work of issue 17).
+came from thin-airfoil flap loads, docs/calibration.md) and converged; the last to converge, the
+V12 point at 40 mil and 5/rev, refines to 512 elements (its brief stick at each reversal
+converges at first order: the first harmonic changes by −2.5e-3, +1.2e-3 and +6.6e-4 from 64 to
+512 elements; the refinement's cap was 128 elements before issue 17's session 7).
 
 **The failing rows and why.**
 

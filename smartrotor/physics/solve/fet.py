@@ -1749,7 +1749,7 @@ def solve_fet(system: PeriodicSystem, n_elements: int = 8, order: int = 5,
 
 
 def solve_periodic(system: PeriodicSystem, n_elements: int = 8, order: int = 5,
-                   refine_tol: float = 1e-3, max_elements: int = 128,
+                   refine_tol: float = 1e-3, max_elements: int = 512,
                    **kwargs) -> PeriodicSolution:
     """FET solution with time-mesh refinement where Coulomb friction needs it.
 
@@ -1771,7 +1771,9 @@ def solve_periodic(system: PeriodicSystem, n_elements: int = 8, order: int = 5,
     refine_tol : float
         Relative change of the rubbing coordinates' first harmonic accepted as converged.
     max_elements : int
-        Upper limit of the refinement.
+        Upper limit of the refinement (default 512: a brief stick at each reversal, shorter than
+        an element, converges at first order and can need 256-512 elements; a 512-element
+        friction solve holds a dense influence matrix of (5 * 512)^2 values, ~52 MB).
     **kwargs
         Passed to :func:`solve_fet` (``n_gauss``, ``eps_relative``, ``workspace``).
     """
