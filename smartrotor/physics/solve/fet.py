@@ -1551,6 +1551,7 @@ class _Level:
     stable: bool
     stuck: bool
     width_reference: WidthReference
+    _q1_lin: Array | None = dataclasses.field(default=None, repr=False, compare=False)
 
     @property
     def friction_eps(self) -> Array:
@@ -1564,22 +1565,22 @@ class _Level:
     def friction_times(self) -> Array:
         return _gauss_times(self.op.friction.mesh)
 
-    def _selectors(self) -> Array:
-        return np.array([np.asarray(fr.selector, dtype=float) for fr in self.system.friction])
+    def _linear_harmonic(self) -> Array:
+        """First harmonic of ``q`` in the linear response (formed once per level)."""
+        if self._q1_lin is None:
+            mesh, n = self.mesh, self.system.n
+            rows = _harmonic_rows(mesh.n_elements, mesh.order, mesh.n_gauss, 1)
+            self._q1_lin = rows @ self.y_lin.reshape(mesh.n_nodes, -1)[:, :n]
+        return self._q1_lin
 
     def frictionless_amplitude(self) -> Array:
         """First-harmonic amplitude of each rubbing coordinate without friction."""
-        mesh, n = self.mesh, self.system.n
-        rows = _harmonic_rows(mesh.n_elements, mesh.order, mesh.n_gauss, 1)
-        q1 = rows @ self.y_lin.reshape(mesh.n_nodes, -1)[:, :n]
-        return np.abs(self._selectors() @ q1)
+        return np.abs(self.op.friction.selectors @ self._linear_harmonic())
 
     def rubbing_harmonic(self) -> Array:
         """First harmonic of each rubbing coordinate (as ``sel @ solution().harmonic()``)."""
-        mesh, n = self.mesh, self.system.n
-        rows = _harmonic_rows(mesh.n_elements, mesh.order, mesh.n_gauss, 1)
-        q1 = rows @ self.y_lin.reshape(mesh.n_nodes, -1)[:, :n]
-        return self._selectors() @ (q1 - _moment_harmonic(self.op, self.phi, self.system))
+        q1 = self._linear_harmonic() - _moment_harmonic(self.op, self.phi, self.system)
+        return self.op.friction.selectors @ q1
 
     def solution(self) -> PeriodicSolution:
         """Return the periodic solution on this mesh (nodal values)."""
@@ -1614,7 +1615,13 @@ def _moment_harmonic(op: FetOperator, phi: Array, system: PeriodicSystem) -> Arr
         fop.harmonic0 = np.einsum("N,Nnc->nc", rows, r)              # (n, terms * gauss)
     ne, ng = fop.mesh.n_elements, fop.mesh.n_gauss
     f = phi.reshape(n_terms, ne, ng).transpose(1, 0, 2).reshape(ne, n_terms * ng)
-    return fop.harmonic0 @ (np.exp(-2j * np.pi * np.arange(ne) / ne) @ f)
+    return fop.harmonic0 @ (_first_dft_row(ne) @ f)
+
+
+@lru_cache(maxsize=64)
+def _first_dft_row(n: int) -> Array:
+    """``exp(-2 pi i e / n)``, e = 0 ... n - 1: the first DFT coefficient's weights."""
+    return np.exp(-2j * np.pi * np.arange(n) / n)
 
 
 def _solve_level(system: PeriodicSystem, mesh: TimeMesh, eps_relative: float,
