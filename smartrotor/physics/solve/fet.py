@@ -631,8 +631,7 @@ class FrictionOperator:
     def repeat(self, v_lin: Array, magnitude: Array, width: float | None) -> _LastSolution | None:
         """Return the last solution if these are exactly its equations (else None)."""
         last = self.last
-        if (last is not None and last.width == width
-                and (last.v_lin is v_lin or np.array_equal(last.v_lin, v_lin))
+        if (last is not None and last.width == width and np.array_equal(last.v_lin, v_lin)
                 and np.array_equal(last.magnitude, magnitude)):
             return last
         return None
@@ -1035,7 +1034,7 @@ def _solve_friction_from(v_lin: Array, h: Array, law: _Friction, eps_relative: f
         iterations += law.invertible
     last: tuple[Array, float] | None = None          # last converged (phi, eps)
     while True:
-        # a stage on the way is converged to _STAGE_TOL only: it is a first guess of the next one
+        # a stage on the way is converged to stage_tol only: it is a first guess of the next one
         final = eps_final is not None and eps <= eps_final * (1 + 1e-9)
         trial, converged, its, res, sign = _newton_friction(v_lin, h, law, phi, eps,
                                                             tol if final else max(tol, stage_tol),
@@ -1230,8 +1229,7 @@ def _condensed(h: Array, d: Array, row_size: Array,
         jac = np.asarray(h) * d[:, None]
     else:
         f = np.flatnonzero(~active)
-        if (cache is not None and cache.active is not None and cache.active.size == a.size
-                and np.array_equal(cache.active, a)):
+        if cache is not None and cache.active is not None and np.array_equal(cache.active, a):
             jac = cache.block.copy()
         else:
             jac = np.asarray(h)[a][:, a]         # rows, then columns: cheaper than h[ix]
@@ -1901,7 +1899,7 @@ def _friction_state(system: PeriodicSystem, mesh: TimeMesh,
     """Operator (with its friction part) of a mesh and the frictionless rubbing rates."""
     op = _operator(system, mesh, workspace)
     y_lin = _linear_response(system, op)
-    return op, op.friction.rates(y_lin)
+    return op, op.friction.linear_rates(y_lin)
 
 
 def _width_derivative(v_lin: Array, fop: FrictionOperator, law: _Friction, phi: Array,
