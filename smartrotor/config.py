@@ -232,6 +232,9 @@ class Damping:
 FLAP_INDICIAL_SETS = ("mach-blended", "compressible", "incompressible", "hariharan-leishman")
 #: spanwise models of the flap loads: vortex-lattice finite-span factors, or two-dimensional strips
 FLAP_SPAN_MODELS = ("lifting-surface", "strip")
+#: lift deficiency of the blade sections' circulatory lift: none (quasi-steady, the paper's),
+#: Theodorsen's shed wake, Loewy's returning wake of one active blade in hover
+BLADE_LIFT_DEFICIENCY = ("quasi-steady", "theodorsen", "loewy")
 
 
 @dataclass(frozen=True)
@@ -255,6 +258,10 @@ class Analysis:
                                  default="strip",
                                  doc="flap loads of a finite-span flap (vortex lattice of the "
                                  "blade) or of a two-dimensional strip")
+    blade_lift_deficiency: str = param("", kind="str", choices=BLADE_LIFT_DEFICIENCY,
+                                       default="quasi-steady",
+                                       doc="lift deficiency of the blade sections' circulatory "
+                                       "lift at the drive frequency (quasi-steady: C = 1)")
 
 
 @dataclass(frozen=True)

@@ -83,6 +83,10 @@ ABLATIONS: tuple[tuple[str, str, dict[str, Any]], ...] = (
      {"analysis.blade_compressibility": False}),
     ("no apparent mass on the blade", "analysis.blade_apparent_mass = false",
      {"analysis.blade_apparent_mass": False}),
+    ("Theodorsen's shed wake on the blade", "analysis.blade_lift_deficiency = theodorsen",
+     {"analysis.blade_lift_deficiency": "theodorsen"}),
+    ("Loewy's returning wake on the blade", "analysis.blade_lift_deficiency = loewy",
+     {"analysis.blade_lift_deficiency": "loewy"}),
 )
 
 

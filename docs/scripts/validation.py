@@ -842,6 +842,14 @@ the model now predicts less shear than it at every harmonic. Which is right can 
 a measurement of the root shear with a well-known second flap mode — and the mode shape near the
 tip (tip weights, the mass distribution, both assumed) matters as much as the aerodynamics.
 
+**Unsteady wake physics tried in session 9 (docs/aero.md).** A lift deficiency on the blade
+sections' circulatory lift at the drive frequency — Theodorsen's shed wake, or Loewy's returning
+wake of the one active blade — lowers the score to 23 and 22 of 35 (switch
+`analysis.blade_lift_deficiency`, ablation table below; not on by default, because its
+frequency-matched form is exact only at the drive harmonic and would make the stability check
+rest on it). Removing the wake lag of the flap's circulatory lift altogether (an upper bound of
+the low-aspect-ratio unsteady relief, measured by hand) passes 25. None of these closes the gap.
+
 **The failing rows and why.**
 
 - **V3 1–4/rev (−24 to −53 %), V5 4/rev and 5/rev and the V5 ratio (test, −33 to −56 %).** The

@@ -44,7 +44,7 @@ from numpy.typing import NDArray
 
 from smartrotor.config import Rotor, load_rotor
 from smartrotor.errors import InputError
-from smartrotor.physics.aero.hover import aero_matrices, hover_aero
+from smartrotor.physics.aero.hover import aero_matrices, hover_aero, steady_hover
 from smartrotor.physics.aero.indicial import flap_state_space
 from smartrotor.physics.aero.lifting_surface import FlapSpanFactors, flap_span_factors
 from smartrotor.physics.aero.quasisteady import dimensional_derivatives, quasisteady_derivatives
@@ -236,12 +236,14 @@ class BladeBlock:
         return self.shapes.shape[1]
 
 
-def blade_block(rotor: Rotor, omega: float, atm: Atmosphere) -> BladeBlock:
+def blade_block(rotor: Rotor, omega: float, atm: Atmosphere,
+                lift_point: tuple[float | None, float | None] = (None, None)) -> BladeBlock:
     """Assemble the blade equations in modal form, with quasi-steady aerodynamics (eq. 28).
 
     The section aerodynamics follow the switches ``analysis.blade_compressibility`` (Prandtl-
-    Glauert lift slope) and ``analysis.blade_apparent_mass`` (Theodorsen's noncirculatory loads),
-    see :mod:`smartrotor.physics.aero.hover`.
+    Glauert lift slope), ``analysis.blade_apparent_mass`` (Theodorsen's noncirculatory loads)
+    and ``analysis.blade_lift_deficiency`` (at ``lift_point``), see
+    :mod:`smartrotor.physics.aero.hover`.
 
     Parameters
     ----------
@@ -249,6 +251,9 @@ def blade_block(rotor: Rotor, omega: float, atm: Atmosphere) -> BladeBlock:
     omega : float
         Rotor speed [rad/s]; at 0 or in vacuum the blade has no aerodynamic terms.
     atm : Atmosphere
+    lift_point : (float or None, float or None)
+        Drive frequency [rad/s] and inflow ratio of the lift deficiency
+        (:func:`blade_lift_point`); (None, None): quasi-steady.
     """
     an = rotor.analysis
     blade = blade_model(rotor, omega)
@@ -258,7 +263,8 @@ def blade_block(rotor: Rotor, omega: float, atm: Atmosphere) -> BladeBlock:
     K = phi_b.T @ blade.K @ phi_b
     C = np.diag(2 * rotor.damping.blade_structural_damping * modes.frequencies)
     if not _still_air(omega, atm):
-        am = aero_matrices(blade, hover_aero(rotor), atm)
+        am = aero_matrices(blade, hover_aero(rotor), atm, frequency=lift_point[0],
+                           inflow=lift_point[1])
         K = K + phi_b.T @ am.A_K @ phi_b
         C = C + phi_b.T @ am.A_C @ phi_b
         M = M + phi_b.T @ am.A_M @ phi_b
@@ -608,6 +614,9 @@ class CoupledModel:
     piezo_load: Array
     workspace: ModelWorkspace = dataclasses.field(default_factory=ModelWorkspace, compare=False,
                                                   repr=False)
+    #: drive frequency [rad/s] and inflow ratio of the blade's lift deficiency
+    #: (:func:`blade_lift_point`; (None, None): quasi-steady blade loads)
+    blade_lift_point: tuple[float | None, float | None] = (None, None)
 
     def with_drive(self, condition: Condition) -> CoupledModel:
         """Return the same assembled system driven at another frequency, voltage or ac bias.
@@ -624,6 +633,10 @@ class CoupledModel:
         if condition.structure_key() != self.condition.structure_key():
             raise InputError("with_drive changes only the drive; assemble a new model for "
                              "another rotor speed, collective, environment or switch")
+        if self.blade_lift_point[0] is not None \
+                and condition.excitation_hz != self.condition.excitation_hz:
+            raise InputError("with_drive: the blade's lift deficiency is taken at the drive "
+                             "frequency; assemble a new model for another frequency")
         ws = self.workspace
         if ws.bender_sheets is None:
             ws.bender_sheets = sheet_arrays(self.rotor)
@@ -632,9 +645,11 @@ class CoupledModel:
         f, v, n_bias = condition.excitation_hz, condition.voltage_rms, condition.ac_bias
 
         def signals(t: Array) -> Array:
-            return np.column_stack(drive.ac_bias_signals(t, v, n_bias, f))
+            # the sheet voltages of unit peak input (linear in the amplitude sqrt(2) v)
+            return np.column_stack(drive.ac_bias_signals(t, _UNIT_RMS, n_bias, f))
 
-        forcing = SeparableForcing(signals, load, ("ac-bias", float(v), float(n_bias), float(f)))
+        forcing = SeparableForcing(signals, load, ("ac-bias", float(n_bias), float(f)),
+                                   amplitude=math.sqrt(2.0) * v)
         system = dataclasses.replace(self.system, forcing=forcing, period=1.0 / f)
         return dataclasses.replace(self, system=system, condition=condition)
 
@@ -652,6 +667,26 @@ class CoupledModel:
         system = dataclasses.replace(self.system, friction=friction)
         return dataclasses.replace(self, rotor=rotor, system=system,
                                    friction_magnitude=friction[0].magnitude if friction else 0.0)
+
+
+def blade_lift_point(rotor: Rotor, condition: Condition,
+                     atm: Atmosphere | None = None) -> tuple[float | None, float | None]:
+    """Drive frequency [rad/s] and inflow ratio at which the blade's lift deficiency is taken.
+
+    ``(None, None)`` with ``analysis.blade_lift_deficiency = quasi-steady`` (the blade loads do
+    not depend on the drive); otherwise the drive's frequency ``2 pi f``, and for ``loewy`` the
+    mean inflow ratio of the steady hover trim at the condition's collective (the spacing of
+    the returning wake's layers).
+    """
+    kind = rotor.analysis.blade_lift_deficiency
+    if kind == "quasi-steady":
+        return None, None
+    frequency = 2.0 * math.pi * condition.excitation_hz
+    if kind != "loewy" or atm is None:
+        return frequency, None
+    trim = steady_hover(blade_model(rotor, condition.omega), hover_aero(rotor),
+                        condition.collective, atm)
+    return frequency, trim.inflow_ratio
 
 
 def _still_air(omega: float, atm: Atmosphere) -> bool:
@@ -680,7 +715,10 @@ def assemble(rotor: Rotor | str, condition: Condition) -> CoupledModel:
     _check_drive(rotor, cond)
 
     act = actuator_block(rotor, omega, prof)
-    blade = blade_block(rotor, omega, atm)
+    lift_point: tuple[float | None, float | None] = (None, None)
+    if not _still_air(omega, atm):
+        lift_point = blade_lift_point(rotor, cond, atm)
+    blade = blade_block(rotor, omega, atm, lift_point)
     na, nb = act.n, blade.n
     n = na + nb
     ia, ib = slice(0, na), slice(na, n)
@@ -725,7 +763,8 @@ def assemble(rotor: Rotor | str, condition: Condition) -> CoupledModel:
                          friction_magnitude=friction[0].magnitude if friction else 0.0,
                          actuator_hz=act.frequencies / (2 * math.pi),
                          blade_per_rev=per_rev, blade_kinds=blade.kinds,
-                         actuator_translation=act.rigid[0], piezo_load=piezo_load(act, n))
+                         actuator_translation=act.rigid[0], piezo_load=piezo_load(act, n),
+                         blade_lift_point=lift_point)
     return model.with_drive(cond)
 
 
@@ -785,6 +824,10 @@ def flap_mode(model: CoupledModel, a: Array | None = None) -> tuple[complex, Arr
     osc = np.flatnonzero(ev.imag > 1e-6)
     j = osc[int(np.argmax(residue[osc]))]
     return complex(ev[j]), ev
+
+
+#: rms of a sine of unit peak: the ac-bias signals of unit amplitude
+_UNIT_RMS = 1.0 / math.sqrt(2.0)
 
 
 def _zero_forcing(n: int):

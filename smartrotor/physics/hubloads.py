@@ -122,7 +122,9 @@ def load_rows(model: CoupledModel, trim: HoverTrim | None = None) -> LoadRows:
 
     if model.flap_aero is not None and omega > 0:
         atm = model.atmosphere
-        sl = section_lift(model.blade, hover_aero(rotor), atm)
+        frequency, inflow = model.blade_lift_point
+        sl = section_lift(model.blade, hover_aero(rotor), atm, frequency=frequency,
+                          inflow=inflow)
         lq = sl.weights @ sl.lift_u
         lv = sl.weights @ sl.lift_udot
         la = sl.weights @ sl.lift_uddot                      # apparent mass (if switched on)

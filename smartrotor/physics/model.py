@@ -137,6 +137,8 @@ class ModelCache:
     def model(self, rotor: Rotor, overrides: Overrides, condition: Condition) -> CoupledModel:
         """Return the model of ``rotor`` with ``overrides`` at ``condition`` (assembled once)."""
         key = (id(rotor), overrides, condition.structure_key())
+        if rotor.analysis.blade_lift_deficiency != "quasi-steady":
+            key += (condition.excitation_hz,)        # the blade loads depend on the drive
         entry = self._models.get(key)
         if entry is not None and entry[0] is rotor:
             self._models.move_to_end(key)

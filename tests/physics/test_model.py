@@ -347,3 +347,27 @@ def test_a_depoling_drive_is_refused_on_an_assembled_model(mach):
     with pytest.raises(InputError, match="depol"):
         predict(**base, voltage_rms=120, ac_bias=3)
     assert quiet(**base, voltage_rms=60, ac_bias=3).converged
+
+
+@pytest.mark.parametrize("kind", ["theodorsen", "loewy"])
+def test_lift_deficiency_models_are_not_shared_between_drive_frequencies(froude, kind):
+    # with analysis.blade_lift_deficiency the blade loads depend on the drive frequency: points
+    # of one rotor speed through one cache must equal cold predictions (each assembled alone),
+    # and an assembled model refuses another frequency
+    rotor = froude.with_values(**{"analysis.blade_lift_deficiency": kind})
+    cache = ModelCache()
+    kw = dict(rpm=900, voltage_rms=95, collective_deg=6)
+    warm = [quiet(rotor=rotor, harmonic=n, cache=cache, **kw) for n in (3, 4, 3)]
+    cold = [quiet(rotor=rotor, harmonic=n, cache=ModelCache(), **kw) for n in (3, 4, 3)]
+    for a, b in zip(warm, cold, strict=True):
+        assert a.root_vertical_shear_amplitude_N == b.root_vertical_shear_amplitude_N
+        assert a.flap_amplitude_deg == b.flap_amplitude_deg
+    assert len(cache) == 2
+    # the deficiency changes the blade loads (a lower |C|: another root shear than quasi-steady)
+    paper = quiet(rotor=froude, harmonic=3, cache=ModelCache(), **kw)
+    assert abs(warm[0].root_vertical_shear_amplitude_N
+               - paper.root_vertical_shear_amplitude_N) > 0.05
+    model = assemble(rotor, point(rotor, 900, harmonic=3, voltage_rms=95, collective_deg=6))
+    assert model.blade_lift_point[0] == pytest.approx(2 * math.pi * 45.0)
+    with pytest.raises(InputError, match="drive frequency"):
+        model.with_drive(point(rotor, 900, harmonic=4, voltage_rms=95, collective_deg=6))

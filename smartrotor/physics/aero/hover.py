@@ -31,6 +31,15 @@ assumption" (Koratkar & Chopra 2000, sec. III.C).  Here:
       L'_nc    = pi rho b^2 (-w'' + U phidot - b a phi'')            (at the elastic axis)
       M'_nc,EA = pi rho b^2 (-b a w'' - b^2 (1/8 + a^2) phi'')        (added to the pitch damping)
 
+- **Lift deficiency** (switch ``analysis.blade_lift_deficiency``; default ``quasi-steady``,
+  ``C = 1`` as in the paper): the circulatory lift ``L'_c = 1/2 rho c a U^2 alpha`` times
+  Theodorsen's ``C(k)`` or Loewy's ``C'(k, m, h)`` (returning wake of one active blade, layer
+  spacing ``h = 2 pi lambda R / b``), ``k = omega b / U`` at each section, at the *drive*
+  frequency ``omega``.  As a time-domain system this is the frequency-matched equivalent
+  ``L'_c(t) = F L'_qs(t) + (G / omega) dL'_qs/dt`` (``C = F + i G``): exact for the harmonic at
+  ``omega``, the loads of other harmonics (friction, bias) and the eigenvalues of the stability
+  check carry the deficiency of ``omega`` (the k-method's approximation).
+
 The perturbation loads are element-integrated matrices consistent with the 7-DOF blade element,
 defined so that the aerodynamic generalised force is ``f - A_K u - A_C u' - A_M u''``; the blade
 equations become ``(M + A_M) u'' + (C + A_C) u' + (K + A_K) u = f``.
@@ -53,6 +62,7 @@ import scipy.linalg
 
 from smartrotor.config import Rotor
 from smartrotor.errors import InputError
+from smartrotor.physics.aero.theodorsen import loewy_function, theodorsen_function
 from smartrotor.physics.environment import Atmosphere, sea_level
 from smartrotor.physics.structure.blade import (
     BladeModel,
@@ -95,6 +105,8 @@ class HoverAero:
         Prandtl-Glauert lift slope by default (``analysis.blade_compressibility``).
     apparent_mass : bool
         Noncirculatory section loads (``analysis.blade_apparent_mass``).
+    lift_deficiency : {"quasi-steady", "theodorsen", "loewy"}
+        Lift deficiency of the circulatory lift (``analysis.blade_lift_deficiency``).
     """
 
     radius: float
@@ -108,6 +120,7 @@ class HoverAero:
     moment_coefficient: float = 0.0
     compressible: bool = False
     apparent_mass: bool = False
+    lift_deficiency: str = "quasi-steady"
 
     @property
     def elastic_axis_semichords(self) -> float:
@@ -143,7 +156,8 @@ def hover_aero(rotor: Rotor) -> HoverAero:
                      ac_aft_of_elastic_axis=rotor.blade.ac_aft_of_elastic_axis,
                      elastic_axis_from_leading_edge=rotor.blade.elastic_axis_from_leading_edge,
                      compressible=rotor.analysis.blade_compressibility,
-                     apparent_mass=rotor.analysis.blade_apparent_mass)
+                     apparent_mass=rotor.analysis.blade_apparent_mass,
+                     lift_deficiency=rotor.analysis.blade_lift_deficiency)
 
 
 def _check_speed(omega: float) -> None:
@@ -368,16 +382,60 @@ class SectionLift:
     ac_aft_of_elastic_axis: float
 
 
+def lift_deficiency(aero: HoverAero, omega: float, x: Array, frequency: float | None,
+                    inflow: float | None = None) -> Array:
+    """Lift deficiency ``C`` of the circulatory lift at radii ``x`` [m] (complex; 1 if none).
+
+    Parameters
+    ----------
+    aero : HoverAero
+        ``aero.lift_deficiency`` selects the function.
+    omega : float
+        Rotor speed [rad/s].
+    x : ndarray
+        Radii [m].
+    frequency : float or None
+        Drive frequency [rad/s]; None or 0: quasi-steady (``C = 1``).
+    inflow : float, optional
+        Inflow ratio ``lambda`` >= 0 (required for ``loewy``): wake layers ``2 pi lambda R``
+        apart (0 at zero thrust: the layers in the rotor plane, Loewy's strongest deficiency).
+
+    Raises
+    ------
+    InputError
+        For an unknown setting, or ``loewy`` without a positive inflow.
+    """
+    x = np.asarray(x, dtype=float)
+    kind = aero.lift_deficiency
+    if kind not in ("quasi-steady", "theodorsen", "loewy"):
+        raise InputError(f"unknown blade lift deficiency {kind!r} (quasi-steady, theodorsen, "
+                         "loewy)")
+    if kind == "quasi-steady" or not frequency:
+        return np.ones(x.shape, dtype=complex)
+    b = 0.5 * aero.chord
+    k = frequency * b / (omega * x)
+    if kind == "theodorsen":
+        return theodorsen_function(k)
+    if inflow is None or not (math.isfinite(inflow) and inflow >= 0):
+        raise InputError(f"Loewy's lift deficiency needs the inflow ratio (>= 0), got "
+                         f"{inflow!r}")
+    return loewy_function(k, frequency / omega, 2.0 * math.pi * inflow * aero.radius / b)
+
+
 def section_lift(model: BladeModel, aero: HoverAero, atmosphere: Atmosphere | None = None,
                  compressible: bool | None = None, npts: int = 6,
-                 apparent_mass: bool | None = None) -> SectionLift:
+                 apparent_mass: bool | None = None, frequency: float | None = None,
+                 inflow: float | None = None) -> SectionLift:
     """Quasi-steady perturbation section loads of the elastic blade in hover (linear inflow).
 
     ``l = 1/2 rho c a [U^2 phi + U (-w' + d_34 phi')]`` with ``U = Omega r`` and the three-quarter
     chord point ``d_34`` aft of the elastic axis; the pitch-rate damping moment about the quarter
     chord ``-pi rho b^3 U phi'``; with ``apparent_mass`` Theodorsen's noncirculatory loads (module
     notes).  The inflow is frozen at trim (its perturbation is neglected).  ``compressible`` and
-    ``apparent_mass`` None take the settings of ``aero``.
+    ``apparent_mass`` None take the settings of ``aero``.  ``frequency`` [rad/s] is the drive
+    frequency at which ``aero.lift_deficiency`` is evaluated (None: quasi-steady) and ``inflow``
+    the inflow ratio of Loewy's wake spacing (:func:`lift_deficiency`): the circulatory lift
+    ``l_c`` becomes ``F l_c + (G / omega) dl_c/dt``.
     """
     _check_speed(model.omega)
     atm = sea_level() if atmosphere is None else atmosphere
@@ -393,6 +451,13 @@ def section_lift(model: BladeModel, aero: HoverAero, atmosphere: Atmosphere | No
     moment_udot = -(math.pi * atm.density * b**3 * u)[:, None] * p.nphi
     lift_uddot = np.zeros_like(lift_u)
     moment_uddot = np.zeros_like(lift_u)
+    cd = lift_deficiency(aero, model.omega, p.x, frequency, inflow)
+    if np.any(cd != 1.0):
+        # frequency-matched C = F + iG on the circulatory lift: F l_c + (G / omega) dl_c/dt
+        f_c = cd.real[:, None]
+        g_c = (cd.imag / frequency)[:, None]
+        lift_u, lift_udot, lift_uddot = (f_c * lift_u, f_c * lift_udot + g_c * lift_u,
+                                         g_c * lift_udot)
     if nc:
         k = math.pi * atm.density * b * b
         ea = aero.elastic_axis_semichords
@@ -400,7 +465,7 @@ def section_lift(model: BladeModel, aero: HoverAero, atmosphere: Atmosphere | No
         nc_udot = (k * u)[:, None] * p.nphi                    # pi rho b^2 U phi'
         nc_uddot = k * (-p.nw - b * ea * p.nphi)               # pi rho b^2 (-w'' - b a phi'')
         lift_udot = lift_udot + nc_udot
-        lift_uddot = nc_uddot
+        lift_uddot = lift_uddot + nc_uddot
         # noncirculatory moment about the EA, plus x_A L_nc: the lift rows act at the a.c.
         moment_udot = moment_udot + xa * nc_udot
         moment_uddot = k * (-b * ea * p.nw - b * b * (0.125 + ea * ea) * p.nphi) + xa * nc_uddot
@@ -410,7 +475,8 @@ def section_lift(model: BladeModel, aero: HoverAero, atmosphere: Atmosphere | No
 
 def aero_matrices(model: BladeModel, aero: HoverAero, atmosphere: Atmosphere | None = None,
                   compressible: bool | None = None, npts: int = 6,
-                  apparent_mass: bool | None = None) -> AeroMatrices:
+                  apparent_mass: bool | None = None, frequency: float | None = None,
+                  inflow: float | None = None) -> AeroMatrices:
     """Quasi-steady hover aerodynamic stiffness, damping and mass matrices (see module notes).
 
     The virtual work of the loads of :func:`section_lift`: the lift acts at the aerodynamic
@@ -430,12 +496,16 @@ def aero_matrices(model: BladeModel, aero: HoverAero, atmosphere: Atmosphere | N
         Gauss points per element.
     apparent_mass : bool, optional
         Noncirculatory loads (default: ``aero.apparent_mass``).
+    frequency, inflow : float, optional
+        Drive frequency [rad/s] and inflow ratio of the lift deficiency (:func:`section_lift`;
+        None: quasi-steady).
 
     Returns
     -------
     AeroMatrices
     """
-    sl = section_lift(model, aero, atmosphere, compressible, npts, apparent_mass)
+    sl = section_lift(model, aero, atmosphere, compressible, npts, apparent_mass, frequency,
+                      inflow)
     gen = sl.w_rows - sl.ac_aft_of_elastic_axis * sl.phi_rows
     wt = sl.weights
     a_k = -np.einsum("q,qi,qj->ij", wt, gen, sl.lift_u)

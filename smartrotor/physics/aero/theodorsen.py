@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.special import hankel2
+from scipy.special import hankel2, jv
 
 from smartrotor.errors import InputError
 
@@ -34,6 +34,7 @@ __all__ = [
     "flap_constants",
     "hinge_position",
     "theodorsen_function",
+    "loewy_function",
     "harmonic_loads",
     "flap_loads",
 ]
@@ -149,6 +150,63 @@ def theodorsen_function(k: ArrayLike) -> np.ndarray:
     h1 = hankel2(1, k[pos])
     h0 = hankel2(0, k[pos])
     out[pos] = h1 / (h1 + 1j * h0)
+    return out
+
+
+def loewy_function(k: ArrayLike, frequency_ratio: float, spacing: ArrayLike) -> np.ndarray:
+    r"""Loewy's lift deficiency function of a hovering blade with its returning wake.
+
+    A blade oscillating at ``omega`` in hover lays its shed wake in layers below the rotor, one
+    per revolution, ``h`` semichords apart (``h = 2 pi lambda R / b`` for the wake of one active
+    blade, ``lambda`` the inflow ratio); the layers return under the blade with the phase
+    ``2 pi m`` of the frequency ratio ``m = omega / Omega``.  For one blade (Loewy 1957, eq. 24;
+    Johnson, *Helicopter Theory*, 1980, sec. 10.6.3, with ``Q = 1``)::
+
+        C'(k) = (H1 + 2 J1 W) / (H1 + i H0 + 2 (J1 + i J0) W),
+        W = 1 / (exp(k h) exp(2 pi i m) - 1),
+
+    with the Hankel functions ``H_n = H_n^(2)(k)`` of the e^{i omega t} convention of
+    :func:`theodorsen_function`, to which it reduces as ``h -> inf``.  At an integer frequency
+    ratio the layers return in phase and the deficiency is strongest: as ``h -> 0``,
+    ``C' -> J1 / (J1 + i J0)``.
+
+    Parameters
+    ----------
+    k : array_like
+        Reduced frequency ``omega b / V`` [-], >= 0 (``C'(0) = 1``).
+    frequency_ratio : float
+        ``m = omega / Omega`` [-] (n for an n/rev excitation).
+    spacing : array_like
+        Wake layer spacing ``h`` [semichords], >= 0, broadcast with ``k`` (0: the layers in the
+        blade's plane, e.g. at zero thrust; at an integer ``m`` the limit above).
+
+    Returns
+    -------
+    numpy.ndarray
+        Complex C'(k).
+
+    References
+    ----------
+    Loewy, R. G., "A two-dimensional approximation to the unsteady aerodynamics of rotary
+    wings", J. Aeronaut. Sci. 24(2), 1957, 81-92.
+    """
+    k, h = np.broadcast_arrays(np.asarray(k, dtype=float), np.asarray(spacing, dtype=float))
+    m = float(frequency_ratio)
+    if np.any(~np.isfinite(k)) or np.any(k < 0):
+        raise InputError("reduced frequency k must be finite and >= 0")
+    if np.any(~(h >= 0)) or not np.isfinite(m):
+        raise InputError("the wake spacing must be >= 0 and the frequency ratio finite")
+    out = np.ones(k.shape, dtype=complex)
+    pos = k > 0
+    kp, hp = k[pos], h[pos]
+    h1, h0 = hankel2(1, kp), hankel2(0, kp)
+    j1, j0 = jv(1, kp), jv(0, kp)
+    q = np.exp(-kp * hp - 2j * np.pi * m)                # W = q / (1 - q): 0 for a far wake
+    gap = 1.0 - q
+    coincident = np.abs(gap) < 1e-12                    # W infinite: the in-phase limit
+    w = q / np.where(coincident, 1.0, gap)
+    out[pos] = np.where(coincident, j1 / (j1 + 1j * j0),
+                        (h1 + 2.0 * j1 * w) / (h1 + 1j * h0 + 2.0 * (j1 + 1j * j0) * w))
     return out
 
 

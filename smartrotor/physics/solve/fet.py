@@ -483,8 +483,11 @@ class CirculantSolver:
         return np.fft.irfft(out, n=self.ne, axis=0)
 
 
-def _load_vector(system: PeriodicSystem, mesh: TimeMesh) -> Array:
-    """Load vector ``b`` of the FET equations (element loads summed onto the shared nodes)."""
+def _load_vector(system: PeriodicSystem, mesh: TimeMesh, unit: bool = False) -> Array:
+    """Load vector ``b`` of the FET equations (element loads summed onto the shared nodes).
+
+    ``unit``: of a :class:`SeparableForcing` at unit amplitude (``b / forcing.amplitude``).
+    """
     n, m = system.n, system.m
     ne, p = mesh.n_elements, mesh.order
     t, w, L, _ = mesh.quadrature()
@@ -494,7 +497,8 @@ def _load_vector(system: PeriodicSystem, mesh: TimeMesh) -> Array:
     if isinstance(forcing, SeparableForcing):
         # element integrals of the signals, then times the loads (n_signals columns, not n)
         s = np.asarray(forcing.signals(t.ravel()), dtype=float).reshape(ne, t.shape[1], -1)
-        parts = [(slice(0, n), np.matmul(wl, s) @ forcing.loads)]
+        fe = np.matmul(wl, s) @ forcing.loads
+        parts = [(slice(0, n), fe if unit else forcing.amplitude * fe)]
     else:
         parts = [(slice(0, n), np.matmul(wl, system.force(t.ravel()).reshape(ne, -1, n)))]
     if m and system.state_forcing is not None:
@@ -509,17 +513,17 @@ def _load_vector(system: PeriodicSystem, mesh: TimeMesh) -> Array:
 
 
 def _forcing_key(system: PeriodicSystem) -> tuple | None:
-    """Return a value equal for systems with equal FET load vectors on a mesh (None: unknown).
+    """Return a value equal for systems with equal unit FET load vectors on a mesh (None: unknown).
 
-    The key of a :class:`SeparableForcing` that has one, and no state forcing: the same drive
-    on the same (period, mesh) -- a point predicted again, or the identification varying the
-    friction coefficient -- then reuses the load vector formed for it instead of integrating
-    the signals again.
+    The shape key of a :class:`SeparableForcing` that has one, and no state forcing: the same
+    drive at any amplitude on the same (period, mesh) -- a point predicted again, the
+    identification varying the friction coefficient, a voltage sweep -- then reuses the unit
+    load vector and its response instead of integrating the signals and solving again.
     """
     forcing = system.forcing
     if system.state_forcing is not None or not isinstance(forcing, SeparableForcing):
         return None
-    return forcing.key()
+    return forcing.shape_key()
 
 
 def _friction_operators(system: PeriodicSystem, mesh: TimeMesh) -> tuple[sp.csc_matrix,
@@ -663,9 +667,10 @@ class FetOperator:
     friction : FrictionOperator or None
         Built on the first solve with friction.
     last_load, last_response : ndarray or None
-        The last load vector solved for and its response (see :meth:`response`).
+        The last load vector solved for and its response (see :meth:`response`); of unit
+        amplitude for a keyed :class:`SeparableForcing`.
     last_forcing : tuple or None
-        The key of the forcing ``last_load`` was formed from, if it has one
+        The shape key of the forcing ``last_load`` was formed from, if it has one
         (:func:`_forcing_key`).
     """
 
@@ -782,17 +787,20 @@ def _linear_response(system: PeriodicSystem, op: FetOperator) -> Array:
     batched call the first time (the influence matrix is gathered from those by time shifts).
     """
     key = _forcing_key(system)
+    # a keyed forcing: its unit-amplitude load and response, times the amplitude (the same
+    # arithmetic whatever was solved before, so a sweep over voltage equals cold solves)
+    scale = system.forcing.amplitude if key is not None else None
     if key is not None and op.last_forcing == key:
         b = op.last_load
     else:
-        b = _load_vector(system, op.mesh)
+        b = _load_vector(system, op.mesh, unit=key is not None)
     if not system.friction or op.friction is not None:
         y_lin = op.response(b)
         if y_lin is None:
             y_lin = op.solver.solve(b)
             op.last_load, op.last_response = b, y_lin
         op.last_forcing = key                   # `last_load` is (equal to) `b`
-        return y_lin
+        return y_lin if scale is None else scale * y_lin
     n_terms = len(system.friction)
     mesh = op.mesh
     # friction at `order` Gauss points per element: the rate has `order` coefficients there
@@ -816,7 +824,7 @@ def _linear_response(system: PeriodicSystem, op: FetOperator) -> Array:
         fmesh, p_op, d_op, h, row_size, resp0, resp0_hat,
         selectors=np.array([np.asarray(fr.selector, dtype=float) for fr in system.friction]))
     op.last_load, op.last_response, op.last_forcing = b, y_lin, key
-    return y_lin
+    return y_lin if scale is None else scale * y_lin
 
 
 class _Influence:

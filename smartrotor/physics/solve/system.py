@@ -79,24 +79,35 @@ class SeparableForcing:
         Generalised force per unit of each signal (e.g. [N m/V] on the flap DOF).
     signals_key : hashable, optional
         A value that identifies the signals: two forcings whose keys are equal (and not None)
-        have the same signals (e.g. ``("ac-bias", v_rms, N, f)``).  With it a solver may reuse
-        the load vector it formed for the same forcing (:meth:`key`); None: never reused.
+        have the same signals (e.g. ``("ac-bias", N, f)``; the amplitude is not part of it).
+        With it a solver may reuse the load vector and response it formed for the same signals
+        and loads at another amplitude (:meth:`shape_key`); None: never reused.
+    amplitude : float
+        Scale of the signals: the forcing is ``amplitude * S(t) @ loads`` (e.g. the peak drive
+        voltage with signals of unit amplitude), so that drives differing only in amplitude
+        share their unit load vector (the response is linear in it).
     """
 
     signals: Callable[[Array], Array]
     loads: Array
     signals_key: Hashable | None = None
+    amplitude: float = 1.0
 
     def __call__(self, t: Array) -> Array:
         """Return the forcing at times ``t`` (k,) as a (k, n) array."""
-        return self.signals(t) @ self.loads
+        return self.amplitude * (self.signals(t) @ self.loads)
 
-    def key(self) -> tuple | None:
-        """Return a value equal for equal forcings (signals' key and loads); None if unknown."""
+    def shape_key(self) -> tuple | None:
+        """Return a value equal for forcings of equal signals and loads at any amplitude."""
         if self.signals_key is None:
             return None
         loads = np.asarray(self.loads, dtype=float)
         return (self.signals_key, loads.shape, loads.tobytes())
+
+    def key(self) -> tuple | None:
+        """Return a value equal for equal forcings (signals, amplitude, loads); None if unknown."""
+        shape = self.shape_key()
+        return None if shape is None else (shape, float(self.amplitude))
 
 
 @dataclass(frozen=True)

@@ -221,3 +221,55 @@ def test_configuration_switches_reach_the_blade_aerodynamics():
     t_off = hover_trim(rotor.with_values(**{"analysis.blade_compressibility": False}), omega,
                        math.radians(6))
     assert t_on.thrust_per_blade > 1.03 * t_off.thrust_per_blade
+
+
+@pytest.mark.parametrize("kind", ["theodorsen", "loewy"])
+def test_lift_deficiency_rows_give_c_of_k_times_the_circulatory_lift_at_the_drive(kind):
+    # the frequency-matched equivalent F l + (G/omega) l' of C = F + iG (Theodorsen, NACA 496;
+    # Loewy 1957): for a harmonic motion at the drive frequency the section lift is exactly
+    # C(k(r)) times the quasi-steady circulatory lift plus the (unlagged) noncirculatory lift
+    import dataclasses
+
+    from smartrotor.physics.aero.hover import lift_deficiency, section_lift
+    from smartrotor.physics.aero.theodorsen import loewy_function, theodorsen_function
+    omega, freq, lam = 100.0, 300.0, 0.04
+    model = assemble_blade(uniform_sections(0.8, 7, 0.3, 20.0, 3.0, 8e-5), omega)
+    aero = HoverAero(radius=0.8, n_blades=2, chord=0.076, lift_slope=5.7, root_cutout=0.17,
+                     ac_aft_of_elastic_axis=0.004, elastic_axis_from_leading_edge=0.015,
+                     apparent_mass=True, lift_deficiency=kind)
+    qs = section_lift(model, aero, sea_level())
+    circ = section_lift(model, aero, sea_level(), apparent_mass=False)
+    new = section_lift(model, aero, sea_level(), frequency=freq, inflow=lam)
+    rng = np.random.default_rng(3)
+    amp = rng.normal(size=qs.lift_u.shape[1]) + 1j * rng.normal(size=qs.lift_u.shape[1])
+
+    def harmonic(s):
+        return (s.lift_u + 1j * freq * s.lift_udot - freq**2 * s.lift_uddot) @ amp
+
+    k = freq * 0.038 / (omega * qs.radii)
+    c_ref = (theodorsen_function(k) if kind == "theodorsen"
+             else loewy_function(k, freq / omega, 2 * math.pi * lam * 0.8 / 0.038))
+    np.testing.assert_allclose(lift_deficiency(aero, omega, qs.radii, freq, lam), c_ref)
+    expected = c_ref * harmonic(circ) + (harmonic(qs) - harmonic(circ))
+    np.testing.assert_allclose(harmonic(new), expected, rtol=1e-12,
+                               atol=1e-12 * np.abs(expected).max())
+    np.testing.assert_array_equal(new.moment_udot, qs.moment_udot)
+    np.testing.assert_array_equal(new.moment_uddot, qs.moment_uddot)
+    # quasi-steady at zero frequency, and the paper's setting ignores the frequency
+    q0 = section_lift(model, aero, sea_level(), frequency=None, inflow=lam)
+    np.testing.assert_array_equal(q0.lift_udot, qs.lift_udot)
+    paper = dataclasses.replace(aero, lift_deficiency="quasi-steady")
+    np.testing.assert_array_equal(section_lift(model, paper, sea_level(), frequency=freq).lift_u,
+                                  section_lift(model, paper, sea_level()).lift_u)
+
+
+def test_loewy_deficiency_needs_the_inflow():
+    from smartrotor.physics.aero.hover import lift_deficiency
+    aero = HoverAero(radius=0.8, n_blades=2, chord=0.076, lift_slope=5.7, root_cutout=0.17,
+                     lift_deficiency="loewy")
+    with pytest.raises(InputError, match="inflow"):
+        lift_deficiency(aero, 100.0, np.array([0.5]), 300.0, None)
+    with pytest.raises(InputError, match="unknown"):
+        lift_deficiency(HoverAero(radius=0.8, n_blades=2, chord=0.076, lift_slope=5.7,
+                                  root_cutout=0.17, lift_deficiency="wagner"),
+                        100.0, np.array([0.5]), 300.0, 0.05)

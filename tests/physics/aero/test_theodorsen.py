@@ -14,6 +14,7 @@ from smartrotor.physics.aero.theodorsen import (
     flap_loads,
     harmonic_loads,
     hinge_position,
+    loewy_function,
     theodorsen_function,
 )
 
@@ -67,6 +68,42 @@ def test_theodorsen_function_values():
     C = theodorsen_function(ks)
     assert np.max(np.abs(C - np.array(list(ref.values())))) < 1e-4
     assert theodorsen_function(0.0) == 1.0
+
+
+def test_loewy_function_far_wake_is_theodorsen():
+    # Loewy (1957): W -> 0 as the layer spacing grows; the single-wake limit is Theodorsen's C(k)
+    k = np.array([0.0, 0.05, 0.2, 0.5, 1.0])
+    for m in (1.0, 2.5, 3.0):
+        np.testing.assert_allclose(loewy_function(k, m, 1e4), theodorsen_function(k),
+                                   rtol=0, atol=1e-12)
+
+
+def test_loewy_function_limits_of_coincident_layers():
+    # h -> 0 (closed forms from the definition, Johnson 1980 sec. 10.6.3): at an integer
+    # frequency ratio W -> inf and C' -> J1 / (J1 + i J0); at a half-integer W = -1/2 and, with
+    # H_n = J_n - i Y_n, C' = -i Y1 / (Y0 - i Y1)
+    from scipy.special import jv, yv
+    k = np.array([0.05, 0.2, 0.5])
+    np.testing.assert_allclose(loewy_function(k, 3.0, 0.0), jv(1, k) / (jv(1, k) + 1j * jv(0, k)),
+                               rtol=1e-12)
+    np.testing.assert_allclose(loewy_function(k, 2.5, 0.0),
+                               -1j * yv(1, k) / (yv(0, k) - 1j * yv(1, k)), rtol=1e-12)
+    # and continuously from small spacings
+    np.testing.assert_allclose(loewy_function(k, 3.0, 1e-9), loewy_function(k, 3.0, 0.0),
+                               rtol=1e-6)
+
+
+def test_loewy_function_returning_wake_deepens_the_deficiency_in_phase():
+    # layers returning in phase (integer m) cut the circulatory lift below Theodorsen's; out of
+    # phase (half-integer m) they raise it above (Loewy 1957, Fig. 4)
+    k, h = np.array([0.1, 0.2, 0.3]), 5.0
+    assert np.all(np.abs(loewy_function(k, 3.0, h)) < np.abs(theodorsen_function(k)))
+    assert np.all(np.abs(loewy_function(k, 3.5, h)) > np.abs(theodorsen_function(k)))
+    assert loewy_function(0.0, 3.0, h) == 1.0
+    with pytest.raises(InputError):
+        loewy_function(0.1, 3.0, -1.0)
+    with pytest.raises(InputError):
+        loewy_function(-0.1, 3.0, 1.0)
 
 
 def test_steady_flap_loads_match_thin_airfoil():

@@ -435,6 +435,32 @@ def test_load_vector_is_reused_only_for_an_equal_forcing_key():
     assert np.max(np.abs(liar.q - honest.q)) < 1e-12 * np.max(np.abs(honest.q))
 
 
+def test_a_drive_of_another_amplitude_shares_the_unit_load_and_equals_its_cold_solve():
+    # reference: fresh solves (nothing reused).  A keyed forcing carries its amplitude apart
+    # from its shape: drives of one shape at several amplitudes reuse the unit load vector and
+    # response on a shared operator, and the result is the same arithmetic as a cold solve --
+    # bit for bit, whatever was solved before (a voltage sweep is path-independent)
+    base = friction_oscillator(0.4)
+    omega = 2 * np.pi / base.period
+    m0 = base.K[0, 0] * 0.15
+
+    def drive(amplitude):
+        return dataclasses.replace(base, forcing=SeparableForcing(
+            lambda t: np.cos(omega * t)[:, None], np.array([[m0]]), ("cosine",), amplitude))
+
+    workspace = FetWorkspace()
+    for amplitude in (1.0, 0.55, 2.0, 1.0, 0.3):
+        shared = solve_periodic(drive(amplitude), workspace=workspace)
+        fresh = solve_periodic(drive(amplitude), workspace=FetWorkspace())
+        assert shared.mesh.n_elements == fresh.mesh.n_elements
+        assert np.array_equal(shared.q, fresh.q) and np.array_equal(shared.x, fresh.x)
+    # and it is the forcing amplitude * S(t) @ loads, solved as a plain function of time
+    plain = dataclasses.replace(base, forcing=lambda t: 0.55 * m0 * np.cos(omega * t)[:, None])
+    a = solve_periodic(drive(0.55), workspace=workspace)
+    b = solve_periodic(plain)
+    assert np.max(np.abs(a.q - b.q)) < 1e-9 * np.max(np.abs(b.q))
+
+
 def test_forcing_without_key_is_integrated_every_time():
     # reference: a SeparableForcing without a key has no identity; two different drives in
     # one workspace give their own (fresh) solutions
