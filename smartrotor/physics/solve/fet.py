@@ -680,6 +680,20 @@ class FetOperator:
     last_load: Array | None = None
     last_response: Array | None = None
     last_forcing: tuple | None = None
+    #: the last amplitude and ``amplitude * last_response`` (the same array for the same drive,
+    #: so that what is kept per response array -- the linear rates -- is found again)
+    last_scaled: tuple[float, Array] | None = None
+
+    def scaled(self, scale: float | None, y: Array) -> Array:
+        """``scale * y`` (``y`` the last response), the same array for the same scale."""
+        if scale is None:
+            return y
+        kept = self.last_scaled
+        if kept is not None and kept[0] == scale and y is self.last_response:
+            return kept[1]
+        out = scale * y
+        self.last_scaled = (scale, out)
+        return out
 
     def response(self, b: Array) -> Array | None:
         """``J^-1 b`` if ``b`` is exactly the last load solved for (None otherwise).
@@ -798,9 +812,9 @@ def _linear_response(system: PeriodicSystem, op: FetOperator) -> Array:
         y_lin = op.response(b)
         if y_lin is None:
             y_lin = op.solver.solve(b)
-            op.last_load, op.last_response = b, y_lin
+            op.last_load, op.last_response, op.last_scaled = b, y_lin, None
         op.last_forcing = key                   # `last_load` is (equal to) `b`
-        return y_lin if scale is None else scale * y_lin
+        return op.scaled(scale, y_lin)
     n_terms = len(system.friction)
     mesh = op.mesh
     # friction at `order` Gauss points per element: the rate has `order` coefficients there
@@ -823,8 +837,8 @@ def _linear_response(system: PeriodicSystem, op: FetOperator) -> Array:
     op.friction = FrictionOperator(
         fmesh, p_op, d_op, h, row_size, resp0, resp0_hat,
         selectors=np.array([np.asarray(fr.selector, dtype=float) for fr in system.friction]))
-    op.last_load, op.last_response, op.last_forcing = b, y_lin, key
-    return y_lin if scale is None else scale * y_lin
+    op.last_load, op.last_response, op.last_forcing, op.last_scaled = b, y_lin, key, None
+    return op.scaled(scale, y_lin)
 
 
 class _Influence:
