@@ -220,6 +220,9 @@ class BladeBlock:
         Modal mass (structural plus the apparent mass of the sections, if switched on), damping
         (structural ratio ``damping.blade_structural_damping`` plus the quasi-steady aerodynamic
         damping) and stiffness (elastic, centrifugal, propeller and aerodynamic).
+    lift_point : (float or None, float or None)
+        Drive frequency [rad/s] and inflow ratio of the lift deficiency the aerodynamic terms
+        carry (:func:`blade_lift_point`; (None, None): quasi-steady).
     """
 
     blade: BladeModel
@@ -229,6 +232,7 @@ class BladeBlock:
     M: Array
     C: Array
     K: Array
+    lift_point: tuple[float | None, float | None] = (None, None)
 
     @property
     def n(self) -> int:
@@ -237,12 +241,12 @@ class BladeBlock:
 
 
 def blade_block(rotor: Rotor, omega: float, atm: Atmosphere,
-                lift_point: tuple[float | None, float | None] = (None, None)) -> BladeBlock:
+                condition: Condition | None = None) -> BladeBlock:
     """Assemble the blade equations in modal form, with quasi-steady aerodynamics (eq. 28).
 
     The section aerodynamics follow the switches ``analysis.blade_compressibility`` (Prandtl-
     Glauert lift slope), ``analysis.blade_apparent_mass`` (Theodorsen's noncirculatory loads)
-    and ``analysis.blade_lift_deficiency`` (at ``lift_point``), see
+    and ``analysis.blade_lift_deficiency`` (at the drive of ``condition``), see
     :mod:`smartrotor.physics.aero.hover`.
 
     Parameters
@@ -251,9 +255,9 @@ def blade_block(rotor: Rotor, omega: float, atm: Atmosphere,
     omega : float
         Rotor speed [rad/s]; at 0 or in vacuum the blade has no aerodynamic terms.
     atm : Atmosphere
-    lift_point : (float or None, float or None)
-        Drive frequency [rad/s] and inflow ratio of the lift deficiency
-        (:func:`blade_lift_point`); (None, None): quasi-steady.
+    condition : Condition, optional
+        The point whose drive frequency (and collective, for Loewy's wake spacing) the lift
+        deficiency is taken at (:func:`blade_lift_point`); None: quasi-steady.
     """
     an = rotor.analysis
     blade = blade_model(rotor, omega)
@@ -262,14 +266,17 @@ def blade_block(rotor: Rotor, omega: float, atm: Atmosphere,
     M = phi_b.T @ blade.M @ phi_b
     K = phi_b.T @ blade.K @ phi_b
     C = np.diag(2 * rotor.damping.blade_structural_damping * modes.frequencies)
+    lift_point: tuple[float | None, float | None] = (None, None)
     if not _still_air(omega, atm):
+        if condition is not None:
+            lift_point = blade_lift_point(rotor, condition, blade, atm)
         am = aero_matrices(blade, hover_aero(rotor), atm, frequency=lift_point[0],
                            inflow=lift_point[1])
         K = K + phi_b.T @ am.A_K @ phi_b
         C = C + phi_b.T @ am.A_C @ phi_b
         M = M + phi_b.T @ am.A_M @ phi_b
     return BladeBlock(blade=blade, frequencies=modes.frequencies, kinds=tuple(modes.kinds),
-                      shapes=phi_b, M=M, C=C, K=K)
+                      shapes=phi_b, M=M, C=C, K=K, lift_point=lift_point)
 
 
 @dataclass(frozen=True)
@@ -669,23 +676,23 @@ class CoupledModel:
                                    friction_magnitude=friction[0].magnitude if friction else 0.0)
 
 
-def blade_lift_point(rotor: Rotor, condition: Condition,
-                     atm: Atmosphere | None = None) -> tuple[float | None, float | None]:
+def blade_lift_point(rotor: Rotor, condition: Condition, blade: BladeModel,
+                     atm: Atmosphere) -> tuple[float | None, float | None]:
     """Drive frequency [rad/s] and inflow ratio at which the blade's lift deficiency is taken.
 
     ``(None, None)`` with ``analysis.blade_lift_deficiency = quasi-steady`` (the blade loads do
     not depend on the drive); otherwise the drive's frequency ``2 pi f``, and for ``loewy`` the
-    mean inflow ratio of the steady hover trim at the condition's collective (the spacing of
-    the returning wake's layers).
+    mean inflow ratio of the steady hover trim of ``blade`` (the rotor's blade model at the
+    condition's speed) at the condition's collective in ``atm`` (the spacing of the returning
+    wake's layers).
     """
     kind = rotor.analysis.blade_lift_deficiency
     if kind == "quasi-steady":
         return None, None
     frequency = 2.0 * math.pi * condition.excitation_hz
-    if kind != "loewy" or atm is None:
+    if kind != "loewy":
         return frequency, None
-    trim = steady_hover(blade_model(rotor, condition.omega), hover_aero(rotor),
-                        condition.collective, atm)
+    trim = steady_hover(blade, hover_aero(rotor), condition.collective, atm)
     return frequency, trim.inflow_ratio
 
 
@@ -715,10 +722,7 @@ def assemble(rotor: Rotor | str, condition: Condition) -> CoupledModel:
     _check_drive(rotor, cond)
 
     act = actuator_block(rotor, omega, prof)
-    lift_point: tuple[float | None, float | None] = (None, None)
-    if not _still_air(omega, atm):
-        lift_point = blade_lift_point(rotor, cond, atm)
-    blade = blade_block(rotor, omega, atm, lift_point)
+    blade = blade_block(rotor, omega, atm, cond)
     na, nb = act.n, blade.n
     n = na + nb
     ia, ib = slice(0, na), slice(na, n)
@@ -764,7 +768,7 @@ def assemble(rotor: Rotor | str, condition: Condition) -> CoupledModel:
                          actuator_hz=act.frequencies / (2 * math.pi),
                          blade_per_rev=per_rev, blade_kinds=blade.kinds,
                          actuator_translation=act.rigid[0], piezo_load=piezo_load(act, n),
-                         blade_lift_point=lift_point)
+                         blade_lift_point=blade.lift_point)
     return model.with_drive(cond)
 
 

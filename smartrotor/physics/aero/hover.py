@@ -60,7 +60,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
-from smartrotor.config import Rotor
+from smartrotor.config import BLADE_LIFT_DEFICIENCY, Rotor
 from smartrotor.errors import InputError
 from smartrotor.physics.aero.theodorsen import loewy_function, theodorsen_function
 from smartrotor.physics.environment import Atmosphere, sea_level
@@ -403,13 +403,13 @@ def lift_deficiency(aero: HoverAero, omega: float, x: Array, frequency: float | 
     Raises
     ------
     InputError
-        For an unknown setting, or ``loewy`` without a positive inflow.
+        For an unknown setting, or ``loewy`` without an inflow ratio >= 0.
     """
     x = np.asarray(x, dtype=float)
     kind = aero.lift_deficiency
-    if kind not in ("quasi-steady", "theodorsen", "loewy"):
-        raise InputError(f"unknown blade lift deficiency {kind!r} (quasi-steady, theodorsen, "
-                         "loewy)")
+    if kind not in BLADE_LIFT_DEFICIENCY:
+        raise InputError(f"unknown blade lift deficiency {kind!r} "
+                         f"({', '.join(BLADE_LIFT_DEFICIENCY)})")
     if kind == "quasi-steady" or not frequency:
         return np.ones(x.shape, dtype=complex)
     b = 0.5 * aero.chord
