@@ -640,8 +640,7 @@ class CoupledModel:
         if condition.structure_key() != self.condition.structure_key():
             raise InputError("with_drive changes only the drive; assemble a new model for "
                              "another rotor speed, collective, environment or switch")
-        if self.blade_lift_point[0] is not None \
-                and condition.excitation_hz != self.condition.excitation_hz:
+        if model_key(self.rotor, condition) != model_key(self.rotor, self.condition):
             raise InputError("with_drive: the blade's lift deficiency is taken at the drive "
                              "frequency; assemble a new model for another frequency")
         ws = self.workspace
@@ -674,6 +673,21 @@ class CoupledModel:
         system = dataclasses.replace(self.system, friction=friction)
         return dataclasses.replace(self, rotor=rotor, system=system,
                                    friction_magnitude=friction[0].magnitude if friction else 0.0)
+
+
+def model_key(rotor: Rotor, condition: Condition) -> tuple:
+    """Return what the model of ``rotor`` assembled at ``condition`` depends on.
+
+    The condition's :meth:`~smartrotor.physics.condition.Condition.structure_key`, and the drive
+    frequency too when ``analysis.blade_lift_deficiency`` is on and the blade has aerodynamic
+    loads (the deficiency is taken at the drive, :func:`blade_lift_point`): points with equal
+    keys share one assembled model (:meth:`CoupledModel.with_drive`).
+    """
+    key = condition.structure_key()
+    if rotor.analysis.blade_lift_deficiency != "quasi-steady" and not _still_air(
+            condition.omega, atmosphere(condition.environment, condition.pressure)):
+        key += (condition.excitation_hz,)
+    return key
 
 
 def blade_lift_point(rotor: Rotor, condition: Condition, blade: BladeModel,

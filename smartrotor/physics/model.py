@@ -30,7 +30,7 @@ from smartrotor.errors import InputError
 from smartrotor.physics._blas import single_threaded
 from smartrotor.physics.aero.hover import HoverTrim, hover_aero, steady_hover
 from smartrotor.physics.condition import Condition, Overrides, operating_point
-from smartrotor.physics.coupled import CoupledModel, assemble, stability
+from smartrotor.physics.coupled import CoupledModel, assemble, model_key, stability
 from smartrotor.physics.hubloads import LoadRows, load_rows
 from smartrotor.physics.solve import SOLVERS
 from smartrotor.physics.solve.fet import solve_periodic
@@ -136,9 +136,7 @@ class ModelCache:
 
     def model(self, rotor: Rotor, overrides: Overrides, condition: Condition) -> CoupledModel:
         """Return the model of ``rotor`` with ``overrides`` at ``condition`` (assembled once)."""
-        key = (id(rotor), overrides, condition.structure_key())
-        if rotor.analysis.blade_lift_deficiency != "quasi-steady":
-            key += (condition.excitation_hz,)        # the blade loads depend on the drive
+        key = (id(rotor), overrides, model_key(rotor, condition))
         entry = self._models.get(key)
         if entry is not None and entry[0] is rotor:
             self._models.move_to_end(key)

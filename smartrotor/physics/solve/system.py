@@ -104,11 +104,6 @@ class SeparableForcing:
         loads = np.asarray(self.loads, dtype=float)
         return (self.signals_key, loads.shape, loads.tobytes())
 
-    def key(self) -> tuple | None:
-        """Return a value equal for equal forcings (signals, amplitude, loads); None if unknown."""
-        shape = self.shape_key()
-        return None if shape is None else (shape, float(self.amplitude))
-
 
 @dataclass(frozen=True)
 class PeriodicSystem:
