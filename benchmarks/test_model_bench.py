@@ -52,6 +52,18 @@ def froude():
     return load_rotor("froude")
 
 
+def repeated(benchmark, func, *args, **kwargs):
+    """Benchmark ``func(*args, **kwargs)`` repeated on a warm Rotor.
+
+    One call first assembles the model and factorises its operators (kept on the Rotor), so
+    that pytest-benchmark's calibration -- which sets the number of rounds from one timed call
+    -- sees a repeated prediction, not a cold one (otherwise it runs only its minimum of 5
+    rounds).
+    """
+    func(*args, **kwargs)
+    return benchmark(func, *args, **kwargs)
+
+
 # ---- the rows of the issue
 
 def test_predict_default_with_friction(benchmark, mach):
@@ -61,23 +73,23 @@ def test_predict_default_with_friction(benchmark, mach):
     (the module cache of ``predict``); the Newton solution of the friction is redone each time
     (it starts from the previous one and is polished to round-off).
     """
-    benchmark(predict, mach, rpm=2000, harmonic=4, collective_deg=6, ac_bias=3)
+    repeated(benchmark, predict, mach, rpm=2000, harmonic=4, collective_deg=6, ac_bias=3)
 
 
 def test_predict_froude_hover_3rev(benchmark, froude):
     """Froude hover 900 rpm, 3/rev, 6 deg: the stable (asymmetric) periodic branch, 128 elements."""
-    benchmark(predict, froude, rpm=900, harmonic=3, collective_deg=6)
+    repeated(benchmark, predict, froude, rpm=900, harmonic=3, collective_deg=6)
 
 
 def test_predict_sticking_flap(benchmark, mach):
     """Mach vacuum 2000 rpm, 10 Hz, no bearing: the flap sticks for much of the cycle (C9)."""
-    benchmark(predict, mach, rpm=2000, excitation_hz=10, environment="vacuum", bearing=False,
-              ac_bias=3)
+    repeated(benchmark, predict, mach, rpm=2000, excitation_hz=10, environment="vacuum",
+             bearing=False, ac_bias=3)
 
 
 def test_predict_linear_0rpm(benchmark, mach):
     """Mach at 0 rpm, 10 Hz, 3:1 bias: no friction (no centrifugal load), 8 x 5th order."""
-    benchmark(predict, mach, rpm=0, excitation_hz=10, ac_bias=3)
+    repeated(benchmark, predict, mach, rpm=0, excitation_hz=10, ac_bias=3)
 
 
 def _friction_sweep_points() -> list[dict]:
@@ -109,8 +121,8 @@ def test_predict_default_with_friction_new_drive(benchmark, mach):
     The friction iterations then start from the previous voltage's solution, as in a sweep.
     """
     volts = itertools.cycle(range(45, 100, 5))
-    benchmark(lambda: predict(mach, rpm=2000, harmonic=4, collective_deg=6, ac_bias=3,
-                              voltage_rms=next(volts)))
+    repeated(benchmark, lambda: predict(mach, rpm=2000, harmonic=4, collective_deg=6, ac_bias=3,
+                                        voltage_rms=next(volts)))
 
 
 def test_predict_default_with_friction_cold(benchmark, mach):
@@ -121,12 +133,12 @@ def test_predict_default_with_friction_cold(benchmark, mach):
 
 def test_predict_linear_2000rpm(benchmark, mach):
     """Mach hover 4/rev, no friction (mu = 0): aerodynamic states, 8 x 5th order."""
-    benchmark(predict, mach, rpm=2000, harmonic=4, collective_deg=6, mu=0)
+    repeated(benchmark, predict, mach, rpm=2000, harmonic=4, collective_deg=6, mu=0)
 
 
 def test_predict_froude_hover_with_friction(benchmark, froude):
     """Froude hover 900 rpm, 2/rev: unbalanced flap, hinge-pin friction (64 time elements)."""
-    benchmark(predict, froude, rpm=900, harmonic=2)
+    repeated(benchmark, predict, froude, rpm=900, harmonic=2)
 
 
 def test_sweep_100_points(benchmark, mach):

@@ -609,6 +609,11 @@ class FrictionOperator:
         First harmonic of ``q`` in each element-0 response (made on first use).
     selectors : ndarray, shape (n_terms, n)
         The terms' selectors (for :meth:`rates`).
+    last_rates : tuple or None
+        The last linear response and its rubbing rates (:meth:`linear_rates`).
+    last_law : _Friction or None
+        The friction law of the last terms solved for (:meth:`law`; the same term objects
+        again in the meshes of one refinement and in repeated predictions).
     """
 
     mesh: TimeMesh
@@ -623,6 +628,17 @@ class FrictionOperator:
     harmonic0: Array | None = None
     selectors: Array | None = None
     last_rates: tuple | None = None
+    last_law: _Friction | None = None
+
+    def law(self, terms: tuple) -> _Friction:
+        """Return the friction law of ``terms`` at the Gauss points (kept for the same terms)."""
+        kept = self.last_law
+        if kept is not None and len(kept.terms) == len(terms) and all(
+                a is b for a, b in zip(kept.terms, terms, strict=True)):
+            return kept
+        law = _Friction(terms, self.mesh.n_elements * self.mesh.n_gauss)
+        self.last_law = law
+        return law
 
     def linear_rates(self, y_lin: Array) -> Array:
         """:meth:`rates` of a linear response; kept for the last one (the same array again)."""
@@ -1607,12 +1623,13 @@ class _Level:
         system, mesh = self.system, self.mesh
         n_terms = len(system.friction)
         y = self.y_lin - _moment_response(self.op, self.phi, n_terms)
-        sol = _solution(mesh, y, system.n, system.m, self.converged, self.iterations,
-                        float(self.residual), self.friction_eps)
-        return dataclasses.replace(sol, frictionless_amplitude=self.frictionless_amplitude(),
-                                   orbit_stable=self.stable,
-                                   friction_moment=self.friction_moment, stuck=self.stuck,
-                                   width_reference=self.width_reference)
+        yy = y.reshape(mesh.n_nodes, system.n + system.m)
+        return PeriodicSolution(mesh, yy[:, :system.n].copy(), yy[:, system.n:].copy(),
+                                self.converged, self.iterations, float(self.residual),
+                                self.friction_eps,
+                                frictionless_amplitude=self.frictionless_amplitude(),
+                                orbit_stable=self.stable, friction_moment=self.friction_moment,
+                                stuck=self.stuck, width_reference=self.width_reference)
 
 
 def _moment_harmonic(op: FetOperator, phi: Array, system: PeriodicSystem) -> Array:
@@ -1660,10 +1677,10 @@ def _solve_level(system: PeriodicSystem, mesh: TimeMesh, eps_relative: float,
     fmesh, h = fop.mesh, fop.influence
     n_terms = len(system.friction)
     v_lin = fop.linear_rates(y_lin)
-    law = _Friction(system.friction, fmesh.n_elements * fmesh.n_gauss)
+    law = fop.law(system.friction)
     width = reference = coarse_phi = None
     if coarse is not None and len(coarse.friction_eps) == n_terms:
-        width = float(np.max(coarse.friction_eps))
+        width = coarse.eps if isinstance(coarse, _Level) else float(np.max(coarse.friction_eps))
         if coarse.friction_moment.size:
             coarse_phi = partial(_interpolated_moments, coarse, fmesh)
         reference = coarse.width_reference or WidthReference(
