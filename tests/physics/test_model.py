@@ -99,7 +99,7 @@ def test_fet_matches_time_marching_froude_hover_3rev(froude):
     # Reference: Radau time marching of the same equations from rest.  With the first model form
     # the half-wave-symmetric FET solution (odd harmonics only) was unstable here (stick-slip
     # excited the lightly damped 97-Hz coupled mode at 2/rev) and FET had to find the branch
-    # with a 2nd harmonic (fet._switch_branch); since issue 14 that mode is damped and the
+    # with a 2nd harmonic (fet.switch_branch); since issue 14 that mode is damped and the
     # symmetric solution is the stable one. Either way FET must agree with marching.
     fet, march, model = _fet_and_marching(froude, rpm=900, harmonic=3, collective_deg=6)
     assert model.friction_magnitude > 0
@@ -307,7 +307,7 @@ def test_flap_amplitude_sensitivity_to_friction_matches_central_difference(mach)
 
 def test_friction_results_do_not_depend_on_the_previous_point(froude):
     # Froude hover 3/rev has several periodic solutions with friction (the branch switch of
-    # fet._switch_branch); the identification varies mu on one assembled model and its
+    # fet.switch_branch); the identification varies mu on one assembled model and its
     # workspace, so every mu must give the cold solve's answer (reference: solves without a
     # workspace). Started from a neighbouring mu's solution, Newton iterations reached another
     # stable 8-element solution (an 18 % larger regularisation width) and mu = 0.045 an

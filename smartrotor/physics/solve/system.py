@@ -47,7 +47,7 @@ class FrictionTerm(Protocol):
     A term may also define ``rate_of_sign(sign, width)``, the inverse of :meth:`sign` on
     ``|sign| < 1``; the FET solver then starts each finer mesh of a refinement with a Newton step
     written in that form where the coarser mesh's joint holds (see
-    :func:`smartrotor.physics.solve.fet._predict_moments`).
+    :func:`smartrotor.physics.solve.friction._predict_moments`).
     """
 
     selector: Array

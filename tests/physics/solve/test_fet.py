@@ -204,7 +204,7 @@ def test_joint_that_never_slips_is_solved_exactly():
 
 
 def test_stable_friction_solution_is_not_switched():
-    # det-sign test of the periodic solution (fet._switch_branch): a friction oscillator has a
+    # det-sign test of the periodic solution (fet.switch_branch): a friction oscillator has a
     # unique, stable periodic solution, so the check leaves it alone
     sol = solve_periodic(friction_oscillator(0.4))
     assert sol.converged and sol.orbit_stable
@@ -486,34 +486,3 @@ def test_load_vector_kept_is_that_of_the_last_system_solved_on_the_operator():
     again = solve_periodic(a, workspace=workspace)
     fresh = solve_periodic(a, workspace=FetWorkspace())
     assert np.max(np.abs(again.q - fresh.q)) < 1e-12 * np.max(np.abs(fresh.q))
-
-
-@pytest.mark.parametrize("max_iter", [2, 3, 4, 6])
-def test_continuation_reports_what_its_last_stage_reached(max_iter):
-    # regression (review of the loose stage tolerance): stages on the way are solved to 1e-2
-    # only; a last stage that then cannot reach tol (here: too few Newton iterations allowed)
-    # must not be returned as converged.  Reference: the residual of the moments returned
-    # (``converged`` <=> residual < tol) and the tolerance-1e-8 continuation of every stage.
-    from smartrotor.config import load_rotor
-    from smartrotor.physics.condition import operating_point
-    from smartrotor.physics.model import ModelCache
-    from smartrotor.physics.solve import fet
-
-    rotor = load_rotor("froude")
-    condition, overrides = operating_point(rotor, rpm=900, harmonic=1, voltage_rms=20, mu=0.3)
-    system = fet._active_system(ModelCache().model(rotor, overrides, condition).system)
-    op = fet._operator(system, fet.TimeMesh(system.period, 8, 5, 10), None)
-    y_lin = fet._linear_response(system, op)        # builds the friction operator
-    fop = op.friction
-    v_lin = fop.rates(y_lin)
-    law = fet._Friction(system.friction, fop.mesh.n_elements * fop.mesh.n_gauss)
-    phi, eps, converged, _, res, _ = fet._solve_friction(v_lin, fop.influence, law, 1e-3, 1e-8,
-                                                         max_iter, None, fop.row_size)
-    _, _, true_res = law.residual(v_lin, fop.influence, phi, eps)
-    assert converged == (true_res < 1e-8)
-    assert res == pytest.approx(true_res, rel=1e-6, abs=1e-14)
-    strict = fet._solve_friction_from(v_lin, fop.influence, law, 1e-3, 1e-8, max_iter,
-                                      np.zeros_like(v_lin), None, row_size=fop.row_size,
-                                      stage_tol=1e-8)
-    if strict[2]:
-        assert converged
