@@ -36,6 +36,7 @@ import yaml
 
 from smartrotor.errors import ConfigError, InputError
 from smartrotor.units import to_si
+from smartrotor.yamlload import safe_loader
 
 SOURCES = ("paper", "assumed", "derived", "identified")
 
@@ -574,7 +575,7 @@ def _rotor_from_text(text: str, file: str, source_file: str) -> Rotor:
     """
     try:
         # libyaml's safe loader when PyYAML has it (the same safe constructors, 10x faster)
-        data = yaml.load(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
+        data = yaml.load(text, Loader=safe_loader())
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""

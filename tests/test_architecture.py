@@ -10,11 +10,12 @@ from pathlib import Path
 import smartrotor
 
 PACKAGE = Path(smartrotor.__file__).parent
-GROUND = {"errors", "units", "fileio", "_version"}
+GROUND = {"errors", "units", "fileio", "yamlload", "_version"}
 #: package (or module) -> the smartrotor packages/modules it may import
 ALLOWED = {
     "errors": set(),
     "fileio": set(),
+    "yamlload": set(),
     "_version": set(),
     "units": {"errors"},
     "config": GROUND,

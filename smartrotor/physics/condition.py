@@ -20,7 +20,15 @@ from dataclasses import dataclass
 from smartrotor.config import Rotor
 from smartrotor.errors import InputError
 from smartrotor.physics import COUPLINGS, ENVIRONMENTS, FLAP_LOADS
+from smartrotor.physics.environment import SEA_LEVEL_SPEED_OF_SOUND
 from smartrotor.units import METRE_PER_MIL, rpm_to_rad_s
+
+#: the blade's aerodynamics are subsonic (Prandtl-Glauert, the compressible indicial set): the
+#: hover tip Mach number must stay below this
+MAX_TIP_MACH = 0.95
+#: the highest drive frequency taken [Hz]: benders are driven at 1-200 Hz, the model's actuator
+#: modes lie below 1 kHz; a run sheet's 1e308 Hz reached the solvers as an overflow
+MAX_EXCITATION_HZ = 1.0e4
 
 __all__ = ["COUPLINGS", "ENVIRONMENTS", "FLAP_LOADS", "Condition", "Overrides", "operating_point"]
 
@@ -199,6 +207,11 @@ def operating_point(rotor: Rotor, rpm: float, excitation_hz: float | None = None
     """
     if not (isinstance(rpm, (int, float)) and math.isfinite(rpm) and rpm >= 0):
         raise InputError(f"rpm must be >= 0 (got {rpm!r})")
+    tip_mach = rpm_to_rad_s(rpm) * rotor.rotor.radius / SEA_LEVEL_SPEED_OF_SOUND
+    if tip_mach >= MAX_TIP_MACH:
+        raise InputError(f"rpm {rpm:g} gives a hover tip Mach number of {tip_mach:.3g} on the "
+                         f"{rotor.rotor.radius:.3g} m rotor: the model's aerodynamics are "
+                         f"subsonic (tip Mach < {MAX_TIP_MACH:g})")
     if (excitation_hz is None) == (harmonic is None):
         raise InputError("give exactly one of excitation_hz and harmonic")
     if harmonic is not None:
@@ -207,6 +220,10 @@ def operating_point(rotor: Rotor, rpm: float, excitation_hz: float | None = None
         if rpm <= 0:
             raise InputError("a harmonic of the rotor speed needs rpm > 0; give excitation_hz")
         excitation_hz = harmonic * rpm / 60.0
+    if not (isinstance(excitation_hz, (int, float)) and math.isfinite(excitation_hz)
+            and 0 < excitation_hz <= MAX_EXCITATION_HZ):
+        raise InputError(f"the excitation frequency must be in (0, {MAX_EXCITATION_HZ:g}] Hz "
+                         f"(got {excitation_hz!r})")
     v = rotor.drive.rated_voltage_rms if voltage_rms is None else voltage_rms
     pressure = None if pressure_mbar is None else 100.0 * pressure_mbar
     condition = Condition(omega=rpm_to_rad_s(rpm), excitation_hz=float(excitation_hz),

@@ -61,6 +61,7 @@ from smartrotor.pipeline.campaigns import rotor_file
 from smartrotor.pipeline.points import ENVIRONMENT, conditions
 from smartrotor.records.campaign import load_campaign
 from smartrotor.units import rpm_to_rad_s, yes_no
+from smartrotor.yamlload import safe_loader
 
 #: Columns of ``identified.csv`` and ``identified_parameters.csv``.
 COLUMNS = ["campaign", "parameter", "value", "ci_low", "ci_high", "method", "n", "status",
@@ -161,6 +162,8 @@ def amplitude_and_slope(model: CoupledModel, mu: float, n_elements: int | None =
     amp = _amplitude(m, sol)
     if not slope or not math.isfinite(amp):
         return amp, math.nan, sol
+    if amp == 0.0:
+        return amp, 0.0, sol            # no motion (no drive): none at any mu
     try:
         dc = magnitude_sensitivity(m.system, sol, m.workspace.fet)
         c = m.delta_row @ sol.harmonic("q", 1)
@@ -272,8 +275,8 @@ def select_points(rotor: Rotor, rows: Sequence[Mapping[str, Any]],
 
     Rows are excluded (and keep their reason) when their record did not pass (``status`` not
     ok), when ``usable_for_identification`` is false (its ``exclusion_reason`` is quoted), at
-    0 rpm (no friction: the hinge load is centrifugal), without a measured flap amplitude, or
-    when the model cannot take their conditions.
+    0 rpm (no friction: the hinge load is centrifugal) or without drive (``voltage_rms`` 0),
+    without a measured flap amplitude, or when the model cannot take their conditions.
     """
     out = []
     default_bearing = rotor.friction.bearing_installed
@@ -303,6 +306,8 @@ def select_points(rotor: Rotor, rows: Sequence[Mapping[str, Any]],
                 point.measured = math.radians(amp)
                 if kw["rpm"] <= 0:
                     point.exclusion = "0 rpm: no hinge friction (the normal force is centrifugal)"
+                elif not kw.get("voltage_rms", 1.0) > 0:
+                    point.exclusion = "voltage_rms 0: no drive, no information on mu"
         out.append(point)
     return out
 
@@ -831,6 +836,14 @@ def identify_zeta(rows: Sequence[Mapping[str, Any]], campaign: str = "",
     k = special.stdtrit(n - 1, 0.5 + CONFIDENCE / 2) if use_t else \
         special.ndtri(0.5 + CONFIDENCE / 2)
     out.update(ci_low=value - k * u, ci_high=value + k * u, identifiable=True)
+    if not out["ci_low"] > 0.0:
+        # a damping ratio is positive: an interval reaching zero means the ring-downs do not fix
+        # it (ring-downs that do not decay are refused by the ingest)
+        out.update(identifiable=False, status="not_identifiable",
+                   reason=(f"the 95 % interval [{out['ci_low']:.3g}, {out['ci_high']:.3g}] "
+                           "reaches zeta <= 0: the ring-downs "
+                           f"({', '.join(f'{z:.3g}' for z in zc)}) do not fix a positive "
+                           "damping ratio"))
     biases = [u_[2] for u_ in used]
     corrected = all(u_[3] == "record" for u_ in used)
     out["details"] = (
@@ -1314,7 +1327,7 @@ def write_identified_rotor(rotor_path: str | Path, rows: Iterable[Mapping[str, A
         raise InputError(f"campaign {campaign!r}: no parameter identified, no rotor file "
                          "written")
     date = date or _dt.date.today()
-    data = yaml.safe_load(Path(rotor_path).read_text(encoding="utf8"))
+    data = yaml.load(Path(rotor_path).read_text(encoding="utf8"), Loader=safe_loader())
     for parameter, v in values.items():
         section, key = _KEYS[parameter].split(".")
         data[section][key] = {

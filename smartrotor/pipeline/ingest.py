@@ -174,6 +174,16 @@ def analyse_response(
         res["measured_rpm"] = measured
         res["n_revolutions"] = int(e.size - 1)
         res["pulse_irregularity"] = irr
+    elif "once_per_rev" in ch:
+        # a run sheet's rpm 0 on a record whose 1/rev pulse shows the rotor turning would be
+        # modelled at rest (no centrifugal load, no hinge friction)
+        e = hm.pulse_edges(ch["once_per_rev"], fs, t0)
+        if e.size - 1 >= min_revs and hm.pulse_irregularity(e) <= qc.PULSE_IRREGULAR_WARN:
+            turning = hm.rotor_speed_rpm(e)
+            flags.append(qc.Flag("rpm_mismatch", labels.get("once_per_rev", "once_per_rev"),
+                                 f"run sheet rpm 0, but the 1/rev pulse shows {e.size - 1} "
+                                 f"regular revolutions at {turning:.5g} rpm", True))
+            return res, flags
     f_nom = row.get("excitation_hz")
     drive_name = reference_drive(ch, phase_reference)
     f_an = float(f_nom) if f_nom else float("nan")
@@ -416,8 +426,12 @@ def process_run(
         flags += qc.check_timing(record.info, rate_hz)
         flags += qc.check_nonfinite(raw, required, labels)
         for canonical, values in raw.items():
-            flags += qc.check_clipping(values, labels[canonical],
-                                       _adc_range(cfg, full, labels[canonical]))
+            rails = _adc_range(cfg, full, labels[canonical])
+            # pulses may be rarer than the glitch test's percentiles; a ring-down's drive is cut
+            analog = canonical != "once_per_rev" and not (
+                test == "ringdown" and canonical.startswith("drive"))
+            flags += qc.check_range(values, labels[canonical], rails, glitches=analog)
+            flags += qc.check_clipping(values, labels[canonical], rails)
         flags += _calibration_flags(cfg, full, raw, units, labels)
         _fatal(record, flags)
         try:

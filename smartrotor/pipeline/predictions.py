@@ -29,6 +29,8 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from smartrotor._version import __version__
 from smartrotor.config import Rotor, load_rotor
 from smartrotor.errors import ConfigError, InputError, SmartrotorError
@@ -87,6 +89,15 @@ def _model_error(p: Any) -> str:
     return ""
 
 
+#: what the numerics raise on conditions they cannot take (an overflow, a singular matrix)
+NUMERICAL_FAILURES = (ArithmeticError, np.linalg.LinAlgError, ValueError)
+
+
+def _numerical_error(exc: BaseException) -> str:
+    return (f"the model failed at these conditions ({type(exc).__name__}: {exc}); check the "
+            "run sheet's values")
+
+
 def predict_test_points(rotor: Rotor, rows: list[Mapping[str, Any]], facility: str,
                         provenance: Mapping[str, Any] | None = None,
                         identified: tuple[Rotor, str] | None = None) -> list[dict[str, Any]]:
@@ -128,6 +139,12 @@ def predict_test_points(rotor: Rotor, rows: list[Mapping[str, Any]], facility: s
             rec["error"] = str(exc)
             out.append(rec)
             continue
+        except NUMERICAL_FAILURES as exc:
+            # conditions the checks let through but the numerics cannot take: this row fails,
+            # with the reason, not the campaign
+            rec["error"] = _numerical_error(exc)
+            out.append(rec)
+            continue
         rec["harmonic"] = kw["excitation_hz"] / (kw["rpm"] / 60.0) if kw["rpm"] > 0 else None
         rec["bearing"] = p.parameters["bearing"]
         rec["mu"] = p.parameters["mu"]
@@ -141,6 +158,8 @@ def predict_test_points(rotor: Rotor, rows: list[Mapping[str, Any]], facility: s
                     q = predict(identified[0], cache=cache_identified, **kw)
             except SmartrotorError as exc:
                 rec["error_identified"] = str(exc)
+            except NUMERICAL_FAILURES as exc:
+                rec["error_identified"] = _numerical_error(exc)
             else:
                 rec.update({new: getattr(q, old) for old, new in IDENTIFIED_OUTPUTS.items()})
                 rec["mu_identified"] = q.parameters["mu"]

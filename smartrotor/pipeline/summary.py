@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 import math
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 from smartrotor.fileio import csv_number, read_csv
@@ -170,7 +171,11 @@ def run_summary(layout: Layout, names: list[str], log: str | None = None) -> tup
                 lines.append(f"      {_SYMBOL.get(name, name)} = {_value(row)}")
             else:
                 lines.append(f"      identification: {_value(row)}")
-    lines.append(f"report: {layout.index}")
+    if Path(layout.index).is_file():
+        lines.append(f"report: {layout.index}")
+    else:           # the run stopped before the index was written: say so, never point at none
+        lines.append(f"report: not written ({layout.index} is missing; the run stopped before "
+                     "it, see the log)")
     if log:
         lines.append(f"log: {log}")
     any_failed = len(ok) < len(results) or n_bad > 0

@@ -18,7 +18,9 @@ from pathlib import Path
 from typing import Any
 
 from smartrotor.errors import ConfigError
+from smartrotor.records.text import decode_text
 from smartrotor.units import yes_no
+from smartrotor.yamlload import safe_loader
 
 CAMPAIGN_FILE = "campaign.yaml"
 RUNSHEET_FILE = "runsheet.csv"
@@ -340,14 +342,15 @@ def read_yaml(path: str | Path, where: str | None = None) -> Any:
 
     where = where or str(path)
     try:
-        text = Path(path).read_text(encoding="utf-8-sig")
-        root = yaml.compose(text, Loader=yaml.SafeLoader)
+        text = decode_text(Path(path).read_bytes())[0]
+        loader = safe_loader(fast=False)
+        root = yaml.compose(text, Loader=loader)
         if root is None:
             return None
         problems = _yaml_graph_problems(root, where)
         if problems:
             raise CampaignError(problems)
-        return yaml.safe_load(text)
+        return yaml.load(text, Loader=loader)
     except (yaml.YAMLError, UnicodeDecodeError) as exc:
         msg = " ".join(str(exc).split())
         raise CampaignError([Problem(where, None, None, f"not valid YAML ({msg})")]) from exc
@@ -370,6 +373,9 @@ def load_campaign(folder: str | Path) -> CampaignConfig:
     folder = Path(folder)
     path = folder / CAMPAIGN_FILE
     where = str(path)
+    outside = outside_problem(folder, path) if path.is_symlink() else None
+    if outside:
+        raise CampaignError([Problem(where, None, None, f"{CAMPAIGN_FILE} {outside}")])
     if not path.is_file():
         raise CampaignError([Problem(where, None, None, "campaign file not found")])
     data = read_yaml(path, where)
@@ -445,12 +451,27 @@ def resolve_record_file(campaign_folder: str | Path, file: str, where: str = "")
         raise ConfigError(f"{prefix}file {text!r} contains {' '.join(marks)}: the workflow "
                           f"reads braces as wildcards and <name> as a path variable "
                           f"(Snakemake), so it cannot track this file; rename it")
-    base = folder.resolve()
-    target = (folder / rel).resolve()
-    if target != base and base not in target.parents:
-        raise ConfigError(f"{prefix}file {text!r} resolves to {target}, outside the campaign "
-                          f"folder {base} (a symbolic link pointing out?)")
+    problem = outside_problem(folder, folder / rel)
+    if problem:
+        raise ConfigError(f"{prefix}file {text!r} {problem}")
     return folder / rel
+
+
+def outside_problem(folder: str | Path, path: str | Path) -> str | None:
+    """Why ``path`` (in ``folder``) cannot be read as a file of the campaign, or None.
+
+    Its real path (symbolic links resolved) must lie inside the folder's real path; a loop of
+    symbolic links is named as such (Python raises RuntimeError or OSError for it).
+    """
+    try:
+        base = Path(folder).resolve()
+        target = Path(path).resolve()
+    except (RuntimeError, OSError) as exc:
+        return f"cannot be resolved: a loop of symbolic links ({exc})"
+    if target != base and base not in target.parents:
+        return (f"resolves to {target}, outside the campaign folder {base} (a symbolic link "
+                "pointing out?)")
+    return None
 
 
 def coerce_row(raw: dict[str, str]) -> dict[str, Any]:
@@ -514,13 +535,13 @@ def _blank(raw: dict[Any, Any]) -> bool:
 def _raw_lines(path: str | Path) -> list[tuple[int, dict[Any, Any]]]:
     """CSV rows (strings) of a run sheet with their line numbers; blank and ``#`` lines skipped.
 
-    A byte-order mark (a spreadsheet's "CSV UTF-8") is dropped.
+    Decoded as the records are (:func:`~smartrotor.records.text.decode_text`: UTF-8, a
+    byte-order mark dropped; UTF-16 with its mark; else Windows-1252, Excel's plain "CSV").
     """
     path = Path(path)
     try:
-        with open(path, newline="", encoding="utf-8-sig") as handle:
-            text = handle.read()
-    except (OSError, UnicodeDecodeError) as exc:
+        text = decode_text(path.read_bytes())[0]
+    except OSError as exc:
         raise ConfigError(f"{path}: run sheet not readable ({exc})") from exc
     numbered = [(i, ln) for i, ln in enumerate(text.splitlines(keepends=True), start=1)
                 if ln.strip() and not ln.lstrip().startswith("#")]
@@ -537,10 +558,9 @@ def _raw_lines(path: str | Path) -> list[tuple[int, dict[Any, Any]]]:
 
 def _header(path: Path) -> list[str]:
     """Column names of a run sheet (its first line that is neither blank nor a comment)."""
-    with open(path, newline="", encoding="utf-8-sig", errors="replace") as handle:
-        for line in handle:
-            if line.strip() and not line.lstrip().startswith("#"):
-                return [c.strip() for c in next(csv.reader([line]))]
+    for line in decode_text(Path(path).read_bytes())[0].splitlines():
+        if line.strip() and not line.lstrip().startswith("#"):
+            return [c.strip() for c in next(csv.reader([line]))]
     return []
 
 
@@ -594,6 +614,9 @@ def runsheet_problems(folder: str | Path) -> tuple[list[tuple[int, dict[str, Any
     """
     path = Path(folder) / RUNSHEET_FILE
     where = str(path)
+    outside = outside_problem(folder, path) if path.is_symlink() else None
+    if outside:
+        return [], [Problem(where, None, None, f"{RUNSHEET_FILE} {outside}")]
     if not path.is_file():
         return [], [Problem(where, None, None, "run sheet not found")]
     try:
@@ -685,7 +708,7 @@ def list_runs(folder: str | Path) -> dict[str, dict[str, Any]]:
     Rows without a usable run_id are skipped here; the campaign aggregation reports them.
     """
     path = Path(folder) / RUNSHEET_FILE
-    if not path.is_file():
+    if not path.is_file() or (path.is_symlink() and outside_problem(folder, path)):
         return {}
     runs: dict[str, dict[str, Any]] = {}
     for row in read_runsheet_rows(path):

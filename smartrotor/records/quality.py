@@ -21,6 +21,13 @@ flat_channel                yes*   every sample of a used channel equal (dead or
 length_mismatch             yes    mapped channels of one record differ in length
 clipping                    no**   samples at the ADC rails (``adc_range``) or flat-topped
                                    (**excluded from identification)
+out_of_range                yes    samples beyond the ADC rails (``adc_range``) by more than 1 %
+                                   of the range: no reading of that ADC (a corrupt file, or a
+                                   wrong ``adc_range``)
+glitch                      yes    samples more than 50 times the signal's half-range (over 99 %
+                                   of its samples) from its median: a spike or corrupt samples
+                                   (analog channels; not the 1/rev pulse, nor a ring-down's
+                                   drive, which is cut)
 sample_rate_mismatch        yes    the record's rate differs > 1 % from the run sheet's
                                    ``sample_rate_hz`` (else the campaign's)
 time_irregular              yes    a time/X column step deviates > 5 % from the stated interval, or
@@ -33,10 +40,13 @@ calibration_not_monotonic   yes    a calibration polynomial (or zero gain) is no
 too_few_revolutions         yes    fewer whole revolutions than ``min_revolutions`` (default 5)
 pulse_missing               yes    rpm > 0 but no 1/rev pulse train found
 pulse_irregular             yes*   1/rev periods deviate > 5 % (warning) or > 25 % (fatal)
-rpm_mismatch                yes*   measured rpm vs run sheet: > 2 % warning, > 5 % fatal
+rpm_mismatch                yes*   measured rpm vs run sheet: > 2 % warning, > 5 % fatal;
+                                   fatal for a run sheet's rpm 0 when the 1/rev pulse shows
+                                   ``min_revolutions`` regular revolutions
 drive_frequency_mismatch    yes*   drive frequency vs ``excitation_hz``: > 1 % warning, > 5 % fatal
 voltage_mismatch            no**   drive amplitude vs ``voltage_rms`` (and ``ac_bias``) > 5 %
-                                   (**excluded from identification)
+                                   (**excluded from identification); fatal when the run sheet
+                                   says 0 V and the drive carries more than 1 V
 truncated_last_line         no     a text record did not end with an end of line: its last row,
                                    cut, is dropped
 truncated_file              no     a TDMS file whose last segment was cut (npTDMS reads the
@@ -66,7 +76,13 @@ DRIVE_FREQUENCY_FATAL = 0.05
 SAMPLE_RATE_TOLERANCE = 0.01
 TIME_IRREGULARITY_FATAL = 0.05
 VOLTAGE_TOLERANCE = 0.05
+#: drive fundamental [V] above which a run sheet's voltage_rms 0 is contradicted (fatal)
+ZERO_DRIVE_V = 1.0
 CLIP_FRACTION = 0.002
+#: samples beyond the ADC rails by more than this fraction of the range are no reading
+OUT_OF_RANGE_MARGIN = 0.01
+#: samples this many half-ranges (0.5-99.5 percentile) from the median are a glitch
+GLITCH_FACTOR = 50.0
 DEFAULT_MIN_REVOLUTIONS = 5
 
 #: reader notes (``code: message``) that the outputs carry as warnings
@@ -179,6 +195,51 @@ def check_clipping(values: np.ndarray, channel: str,
     return []
 
 
+def check_range(values: np.ndarray, channel: str, rails: tuple[float, float] | None = None,
+                glitches: bool = True) -> list[Flag]:
+    """Flag samples no ADC reading gives (beyond its rails) and gross glitches (both fatal).
+
+    A corrupt file (a flipped bit, a wrong binary type, a spike written by other software) can
+    hold samples of 1e6 or 1e100 in a channel of a few volts; one of them moves a harmonic's
+    amplitude by orders of magnitude, and the record would pass every other check.  With
+    ``rails`` (the campaign's ``adc_range``, in the channel's raw unit): samples beyond them by
+    more than :data:`OUT_OF_RANGE_MARGIN` of the range.  With ``glitches``: samples farther than
+    :data:`GLITCH_FACTOR` times the signal's half-range (its 0.5-99.5 percentiles) from its
+    median — not for pulse trains, whose pulses may be rarer than 0.5 % of the samples.
+    """
+    v = np.asarray(values, dtype=float)
+    finite = np.isfinite(v)
+    if not finite.any():
+        return []
+    flags = []
+    if rails is not None:
+        lo, hi = min(rails), max(rails)
+        margin = OUT_OF_RANGE_MARGIN * (hi - lo)
+        beyond = finite & ((v > hi + margin) | (v < lo - margin))
+        if beyond.any():
+            first = int(np.flatnonzero(beyond)[0])
+            flags.append(Flag("out_of_range", channel,
+                              f"channel {channel!r}: {int(beyond.sum())} samples beyond the ADC "
+                              f"range [{lo:g}, {hi:g}] (first: sample {first}, {v[first]:.6g}): "
+                              "no reading of this ADC (a corrupt file, or a wrong adc_range)",
+                              True))
+    if glitches:
+        good = v[finite]
+        p_lo, median, p_hi = np.percentile(good, [0.5, 50.0, 99.5])
+        half = 0.5 * (p_hi - p_lo)
+        if half > 0:
+            far = finite & (np.abs(v - median) > GLITCH_FACTOR * half)
+            if far.any():
+                first = int(np.flatnonzero(far)[0])
+                flags.append(Flag("glitch", channel,
+                                  f"channel {channel!r}: {int(far.sum())} samples more than "
+                                  f"{GLITCH_FACTOR:g} times the signal's half-range from its "
+                                  f"median (first: sample {first}, {v[first]:.6g}; 99 % of the "
+                                  f"samples lie in [{p_lo:.6g}, {p_hi:.6g}]): a spike or "
+                                  "corrupt samples", True))
+    return flags
+
+
 def check_sample_rate(rate: float, expected_hz: float | None, source: str) -> list[Flag]:
     """Check the record's rate against the expected one (run sheet, else campaign): > 1 % fatal.
 
@@ -247,7 +308,15 @@ def check_voltage(measured_amplitude: float, voltage_rms: float | None, ac_bias:
     are the ac-bias outputs S1/S2 whose fundamental is √2·V·(N + 1)/2 (paper Fig. 22; N =
     ``ac_bias``).
     """
-    if not voltage_rms or voltage_rms <= 0 or not math.isfinite(measured_amplitude):
+    if voltage_rms is None or not math.isfinite(measured_amplitude):
+        return []
+    if voltage_rms <= 0:
+        # no drive on the run sheet: a drive channel carrying volts says the sheet is wrong
+        # (the point would be predicted, and fitted, at rest)
+        if measured_amplitude > ZERO_DRIVE_V:
+            return [Flag("voltage_mismatch", channel,
+                         f"run sheet voltage_rms {voltage_rms:g} V, but the drive carries a "
+                         f"fundamental of {measured_amplitude:.4g} V", True)]
         return []
     n = float(ac_bias or 1.0)
     expected = math.sqrt(2.0) * voltage_rms * ((n + 1.0) / 2.0 if canonical != "drive" else 1.0)

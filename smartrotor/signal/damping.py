@@ -18,6 +18,7 @@ overlapping blocks are correlated); see :func:`zeta_scatter` for repeated record
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -817,6 +818,7 @@ def ringdown(
         If no usable free decay is found.
     """
     win, seg, zc_end, f_d, mb = _decay_estimate(y, sample_rate_hz, drive)
+    _check_decays(mb, seg.size / sample_rate_hz)
     warnings: list[str] = []
     try:
         mp = matrix_pencil(seg[:zc_end], sample_rate_hz, f_d)
@@ -860,6 +862,39 @@ def ringdown(
         window=win,
         warnings=warnings,
     )
+
+
+#: the amplitude must fall by at least this fraction over the free-decay window (else no ζ)
+MIN_DECAY = 0.1
+
+
+def _check_decays(mb: MovingBlockResult, duration_s: float) -> None:
+    """Refuse a "free decay" whose envelope does not fall (a driven or self-excited oscillation).
+
+    The moving block fits an exponential to the block amplitudes whatever they do: a constant
+    oscillation gives ζ ≈ 0 and a growing one ζ < 0, each with a plausible interval.  A ring-down
+    whose amplitude falls by less than :data:`MIN_DECAY` over its whole free-decay window
+    (``exp(-σ T) > 0.9``) fixes no damping ratio.
+
+    Raises
+    ------
+    InputError
+        Naming the decay rate found and what it means.
+    """
+    change = 1.0 - math.exp(-mb.sigma * duration_s) if math.isfinite(mb.sigma) else math.nan
+    if change >= MIN_DECAY:
+        return
+    if change <= -MIN_DECAY:
+        what = f"grows by {-100 * change:.3g} %"
+    elif math.isfinite(change):
+        what = f"stays nearly constant (it changes by only {100 * change:+.3g} %)"
+    else:
+        what = "has no decay rate"
+    raise InputError(
+        f"no free decay after the drive cut: over the {duration_s:.4g} s analysed the "
+        f"amplitude {what} (decay rate {mb.sigma:.3g} 1/s, moving-block zeta {mb.zeta:.3g}); "
+        f"a ring-down must fall by at least {100 * MIN_DECAY:g} % to fix zeta (is the drive "
+        "really cut, or the system self-excited?)")
 
 
 def _decay_estimate(y: np.ndarray, sample_rate_hz: float, drive: np.ndarray | None,

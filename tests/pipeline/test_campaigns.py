@@ -6,6 +6,7 @@ the table raise.
 """
 
 import json
+from pathlib import Path
 
 import pytest
 
@@ -98,6 +99,11 @@ def test_summary_lists_failed_campaigns_records_and_identified_values(campaign, 
     assert "failed r2: data/raw/camp/records/x.csv: record file not found" in text
     assert "second line" not in text
     assert "ζ = 0.1966 [0.1962, 0.1972]" in text and "interval not bounded" in text
+    # the index was not written (a run stopped by an internal error): the summary says so
+    assert "report: not written" in text and "see the log" in text
+    Path(layout.index).parent.mkdir(parents=True, exist_ok=True)
+    Path(layout.index).write_text("<html></html>")
+    assert f"report: {layout.index}" in run_summary(layout, ["camp", "no-yaml"])[0]
     status = json.loads(layout.status("no-yaml").read_text())
     assert status["status"] == "failed" and status["problems"]
 

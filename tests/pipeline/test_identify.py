@@ -392,3 +392,27 @@ def test_campaign_identification_end_to_end(rig_campaign):
     loaded = [p for p in points if p["kind"] == "loaded_ringdown"]
     assert [p["run_id"] for p in loaded] == ["loaded-300", "loaded-450"]
     assert all(p["used"] == "true" and float(p["mu"]) > 0 for p in loaded)
+
+
+def test_zeta_interval_reaching_zero_is_not_identified():
+    # three "ok" ring-downs that scatter across zero (one of them not a decay): the interval
+    # [-0.15, 0.41] was reported as ok and identifiable (session 11)
+    rows = [{"run_id": f"r{i}", "status": "ok", "rpm": 0, "zeta_moving_block": v,
+             "zeta_std_bootstrap": 0.001} for i, v in enumerate([0.19, 0.2, -0.01])]
+    out, _ = identify_zeta(rows, "c")
+    assert out["ci_low"] < 0 < out["ci_high"]
+    assert out["status"] == "not_identifiable" and out["identifiable"] is False
+    assert "reaches zeta <= 0" in out["reason"]
+
+
+def test_points_without_drive_are_excluded_from_the_mu_fit(froude):
+    # a response row at voltage_rms 0 made amplitude_and_slope divide by a zero amplitude
+    rows = [{"run_id": "p0", "status": "ok", "rpm": 900, "excitation_hz": 30,
+             "voltage_rms": 0, "flap_amplitude_deg": 0.01, "collective_deg": 0},
+            {"run_id": "p1", "status": "ok", "rpm": 900, "excitation_hz": 30,
+             "voltage_rms": 95, "flap_amplitude_deg": 4.0, "collective_deg": 0}]
+    points = ident.select_points(froude, rows, "hover_stand")
+    assert "no drive" in points[0].exclusion and not points[1].exclusion
+    model = assemble(froude, operating_point(froude, 900, excitation_hz=30, voltage_rms=0)[0])
+    amp, slope, _ = ident.amplitude_and_slope(model, 0.1)
+    assert amp == 0.0 and slope == 0.0

@@ -151,3 +151,18 @@ def test_conditions_take_the_chamber_pressure_of_the_run_sheet():
     assert conditions(row, "vacuum_chamber")["pressure_mbar"] == 1.5
     assert "pressure_mbar" not in conditions(row, "hover_stand")
     assert "pressure_mbar" not in conditions({**row, "pressure_mbar": ""}, "vacuum_chamber")
+
+
+@pytest.mark.parametrize("field, value, phrase", [
+    ("excitation_hz", 1e308, "excitation frequency"),   # the schema takes it; it overflowed
+    ("rpm", 1e308, "rpm"),                              # OverflowError before
+    ("rpm", 20000, "tip Mach number"),                  # supersonic tip: no subsonic aero
+])
+def test_extreme_run_sheet_values_fail_their_row_not_the_campaign(field, value, phrase):
+    # found by fuzzing (session 11): each raised out of predict_test_points and stopped the run
+    rotor = load_rotor("froude")
+    rows = [{"run_id": "a", "rpm": 900, "excitation_hz": 30, "voltage_rms": 95},
+            {"run_id": "b", "rpm": 900, "excitation_hz": 30, "voltage_rms": 95, field: value}]
+    out = predict_test_points(rotor, rows, "hover_stand")
+    assert out[0]["flap_amplitude_deg"] > 0 and not out[0].get("error")
+    assert "flap_amplitude_deg" not in out[1] and phrase in out[1]["error"]

@@ -191,3 +191,38 @@ def test_channel_name_in_two_groups_is_named_ambiguous(campaign, tmp_path):
     s = _run(campaign, tmp_path, "r900-4rev")
     assert s["status"] == "failed" and "missing_channel" in _codes(s)
     assert "ambiguous" in s["error"] and "Rotor - Decimated/Hall" in s["error"]
+
+
+def test_check_range_rails_glitches_and_pulses():
+    # reference: the declared rails and the signal's own percentiles (smartrotor.records.quality)
+    from smartrotor.records.quality import check_range
+
+    t = np.arange(20000) / 2000.0
+    hall = 2.5 + 0.5 * np.sin(2 * np.pi * 15 * t)
+    assert check_range(hall, "Hall", (-10, 10)) == []
+    at_rail = hall.copy()
+    at_rail[5] = 10.05                              # within 1 % of the range: a reading
+    assert check_range(at_rail, "Hall", (-10, 10)) == []
+    beyond = hall.copy()
+    beyond[7] = 10.5
+    (flag,) = check_range(beyond, "Hall", (-10, 10))
+    assert flag.code == "out_of_range" and flag.fatal and "sample 7" in flag.message
+    spike = hall.copy()
+    spike[9] = 2.5 + 60 * 0.5                       # 60 half-ranges from the median
+    (flag,) = check_range(spike, "Hall")
+    assert flag.code == "glitch" and flag.fatal and "sample 9" in flag.message
+    spike[9] = 2.5 + 40 * 0.5                       # 40: a large, but possible, excursion
+    assert check_range(spike, "Hall") == []
+    # a 1/rev train whose pulses are 0.1 % of the samples is not a glitch when exempted
+    pulse = np.zeros_like(t)
+    pulse[::1000] = 5.0
+    assert check_range(pulse, "OncePerRev", (-10, 10), glitches=False) == []
+
+
+def test_check_voltage_zero_on_the_run_sheet():
+    from smartrotor.records.quality import check_voltage
+
+    (flag,) = check_voltage(134.35, 0.0, 1.0, "Drive", "drive")
+    assert flag.code == "voltage_mismatch" and flag.fatal
+    assert check_voltage(0.01, 0.0, 1.0, "Drive", "drive") == []     # a quiet drive: 0 V is right
+    assert check_voltage(134.35, None, 1.0, "Drive", "drive") == []   # nothing to check against

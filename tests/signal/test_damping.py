@@ -250,3 +250,26 @@ def test_bootstrap_bias_and_spread_match_repeated_records():
     # the two bias estimates agree within their Monte-Carlo errors
     assert abs(b.bias - bias) < 3 * np.hypot(spread / np.sqrt(40), b.std / np.sqrt(b.n))
     assert abs(b.zeta - b.bias - zeta) < 3 * b.std
+
+
+@pytest.mark.parametrize("rate, word", [(0.0, "constant"), (-3.0, "grows"), (0.02, "by only")])
+def test_ringdown_refuses_an_oscillation_that_does_not_decay(rate, word):
+    # a driven (never cut) or self-excited oscillation: the moving block fits an exponential to
+    # it anyway (zeta 4e-11 and -0.011 were reported as ok, session 11).  Reference: the
+    # envelope exp(-rate t) of the signal itself
+    fs, f = 2000.0, 20.0
+    t = np.arange(int(4.0 * fs)) / fs
+    drive = np.where(t < 0.25, np.sin(2 * np.pi * f * t), 0.0)
+    y = np.exp(-rate * t) * np.cos(2 * np.pi * f * t)
+    y = y + 0.002 * np.random.default_rng(1).standard_normal(t.size)
+    with pytest.raises(InputError, match="no free decay") as info:
+        ringdown(y, fs, drive=drive, n_bootstrap=0)
+    assert word in str(info.value)
+
+
+def test_lightly_damped_decay_is_still_accepted():
+    # zeta = 0.005 at 20 Hz over the record: the amplitude falls by 99.8 %, well past the 10 %
+    # the decay test asks; the moving block recovers zeta
+    t, y, drive, fd = decay(0.005, noise=0.002, seed=5, post_decays=6.0)
+    r = ringdown(y, 2000.0, drive=drive, n_bootstrap=0)
+    assert r.zeta == pytest.approx(0.005, rel=0.05)

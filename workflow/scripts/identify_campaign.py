@@ -15,12 +15,13 @@ from smartrotor.pipeline.identify import (  # noqa: E402
     _failed,
     identify_campaign,
 )
+from smartrotor.pipeline.predictions import NUMERICAL_FAILURES  # noqa: E402
 
 sm = snakemake  # noqa: F821
 out = Path(sm.output.identified).parent
 try:
     rows = identify_campaign(sm.params.campaign_dir, sm.params.processed_dir, out_dir=out)
-except SmartrotorError as exc:
+except (SmartrotorError, *NUMERICAL_FAILURES) as exc:  # the campaign fails, not the run
     rows = [_failed(sm.wildcards.campaign, "", "", exc)]
     write_csv(sm.output.identified, COLUMNS, rows)
     write_csv(sm.output.points, POINT_COLUMNS, [])

@@ -30,9 +30,10 @@ from pathlib import Path
 import numpy as np
 
 from smartrotor.errors import InputError, RecordError
-from smartrotor.records.formats.lvm import UTF16_BOMS, decode_text, print_resolution
+from smartrotor.records.formats.lvm import print_resolution
 from smartrotor.records.record import ChannelInfo, Record
 from smartrotor.records.registry import register_format
+from smartrotor.records.text import UTF16_BOMS, decode_text
 from smartrotor.units import convert
 
 _HEADER = re.compile(r"^\s*(?P<name>.*?)\s*(?:[\[(](?P<unit>[^\])]*)[\])])?\s*$")

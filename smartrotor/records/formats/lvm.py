@@ -33,29 +33,10 @@ import numpy as np
 from smartrotor.errors import RecordError
 from smartrotor.records.record import ChannelInfo, Record
 from smartrotor.records.registry import register_format
-
-#: byte-order marks of UTF-16 text (little and big endian)
-UTF16_BOMS = (b"\xff\xfe", b"\xfe\xff")
+from smartrotor.records.text import decode_text
 
 #: relative difference between an X column's median step and Delta_X that is a conflict
 X_STEP_CONFLICT = 0.01
-
-
-def decode_text(raw: bytes) -> tuple[str, str]:
-    """Decode the bytes of a LabVIEW/spreadsheet text file: ``(text, encoding)``.
-
-    UTF-16 when the bytes start with its byte-order mark (spreadsheet "Unicode text"), UTF-8
-    (a byte-order mark is dropped) when the bytes are valid UTF-8, else Windows-1252.
-    """
-    if raw.startswith(UTF16_BOMS):
-        try:
-            return raw.decode("utf-16"), "utf-16"
-        except UnicodeDecodeError:
-            pass
-    try:
-        return raw.decode("utf-8-sig"), "utf-8"
-    except UnicodeDecodeError:
-        return raw.decode("cp1252", errors="replace"), "cp1252"
 
 
 def _field(values: list[Any], index: int) -> Any:

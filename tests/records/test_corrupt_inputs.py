@@ -1,0 +1,141 @@
+"""Corrupt and contradictory inputs found by fuzzing the ingest (session 11): each now fails its
+record (or campaign file) with a message naming the file and channel, where before it passed a
+wrong number as ok or raised a traceback.
+
+References: the sensor model's inputs (smartrotor.rig.sensors: the flap amplitude, the √2·95 V
+drive, the 1/rev train at the run sheet's rpm, the ring-down's ζ = 0.2), the campaign's declared
+ADC range (±10 V), and the run-sheet values the records were written for.
+"""
+
+import csv
+
+import numpy as np
+
+from smartrotor.pipeline.ingest import process_run
+from smartrotor.records.campaign import read_runsheet, runsheet_problems
+from smartrotor.records.registry import read_record
+from smartrotor.rig.sensors import write_record
+
+
+def _run(campaign, tmp_path, run_id):
+    return process_run(campaign, run_id, tmp_path / f"{run_id}.h5", tmp_path / f"{run_id}.json")
+
+
+def _channels(path):
+    rec = read_record(path)
+    return {k.rsplit("/", 1)[-1]: v.copy() for k, v in rec.channels.items()}, rec.sample_rate_hz
+
+
+def _rewrite(path, **changes):
+    ch, fs = _channels(path)
+    path.unlink()
+    write_record(path, {**ch, **changes}, fs)
+    return ch
+
+
+def _edit(path, old, new):
+    text = path.read_text()
+    assert old in text, old
+    path.write_text(text.replace(old, new, 1))
+
+
+def _failed(s, *words):
+    assert s["status"] == "failed", s
+    assert "internal error" not in s["error"], s["error"]
+    for w in words:
+        assert w in s["error"], (w, s["error"])
+
+
+def test_samples_beyond_the_adc_rails_fail_the_record(campaign, tmp_path):
+    # four samples of 1e6 V in a ±10 V Hall channel gave a flap amplitude of 3.4e8 deg, ok;
+    # one 50 V sample moved the flap phase by 7 deg
+    path = campaign / "records" / "c.csv"
+    ch, _ = _channels(path)
+    for value, n in ((1e6, 4), (50.0, 1)):
+        hall = ch["Hall"].copy()
+        hall[1000:1000 + n] = value
+        path.unlink()
+        write_record(path, {**ch, "Hall": hall}, 1000.0)
+        _failed(_run(campaign, tmp_path, "r2000-10hz"), "c.csv", "out_of_range", "Hall",
+                "sample 1000")
+
+
+def test_glitch_without_declared_rails_fails_the_record(campaign, tmp_path):
+    # no adc_range for the Hall channel: a sample of 1e100 (an overflow before) is a glitch
+    _edit(campaign / "campaign.yaml", "  Hall: [-10, 10]\n", "")
+    path = campaign / "records" / "c.csv"
+    ch, _ = _channels(path)
+    hall = ch["Hall"].copy()
+    hall[777] = 1e100
+    _rewrite(path, Hall=hall)
+    _failed(_run(campaign, tmp_path, "r2000-10hz"), "c.csv", "glitch", "Hall", "sample 777")
+    # the clean record still passes: the test does not judge ordinary samples
+    _rewrite(path, Hall=ch["Hall"])
+    assert _run(campaign, tmp_path, "r2000-10hz")["status"] == "ok"
+
+
+def test_a_ringdown_that_does_not_decay_fails(campaign, tmp_path):
+    # a constant oscillation gave zeta = 4e-11 and a growing one zeta = -0.011, both ok
+    path = campaign / "records" / "rd1.csv"
+    ch, fs = _channels(path)
+    t = np.arange(ch["Hall"].size) / fs
+    drive = np.where(t < 0.2, 1.34 * np.sin(2 * np.pi * 70 * t), 0.0)
+    for envelope, word in ((np.ones_like(t), "constant"), (0.01 * np.exp(5 * t), "grows")):
+        hall = 2.5 + 0.5 * envelope * np.sin(2 * np.pi * 70 * t)
+        _rewrite(path, Hall=hall, Drive=drive)
+        s = _run(campaign, tmp_path, "rd1")
+        _failed(s, "rd1.csv", "no free decay")
+        assert word in s["error"]
+
+
+def test_runsheet_rpm_0_on_a_turning_rotor_fails(campaign, tmp_path):
+    # the record's 1/rev pulse shows 2000 rpm; modelled at rest it was a "valid" 0 rpm point
+    _edit(campaign / "runsheet.csv", "r2000-10hz,records/c.csv,response,v,2000,",
+          "r2000-10hz,records/c.csv,response,v,0,")
+    _failed(_run(campaign, tmp_path, "r2000-10hz"), "rpm_mismatch", "rpm 0", "2000")
+
+
+def test_runsheet_voltage_0_with_a_driven_record_fails(campaign, tmp_path):
+    # the drive carries √2·95 V; at 0 V the point was predicted, and fitted, at rest
+    _edit(campaign / "runsheet.csv", "r900-4rev,records/a.tdms,response,f,900,60,95,",
+          "r900-4rev,records/a.tdms,response,f,900,60,0,")
+    _failed(_run(campaign, tmp_path, "r900-4rev"), "voltage_mismatch", "0 V", "134")
+
+
+def test_symbolic_link_loop_is_a_failed_record_not_a_traceback(campaign, tmp_path):
+    records = campaign / "records"
+    (records / "c.csv").unlink()
+    (records / "c.csv").symlink_to("c.csv")
+    _failed(_run(campaign, tmp_path, "r2000-10hz"), "loop of symbolic links")
+    problems = runsheet_problems(campaign)[1]
+    assert any("loop of symbolic links" in p.message for p in problems)
+
+
+def test_control_files_linked_outside_the_campaign_are_refused(campaign, tmp_path):
+    sheet = campaign / "runsheet.csv"
+    outside = tmp_path / "elsewhere.csv"
+    outside.write_text(sheet.read_text())
+    sheet.unlink()
+    sheet.symlink_to(outside)
+    problems = runsheet_problems(campaign)[1]
+    assert problems and "outside the campaign folder" in problems[0].message
+
+
+def test_windows_1252_run_sheet_is_read(campaign):
+    # Excel's plain "CSV" on a western Windows system: a note with é was 'utf-8' codec can't
+    # decode byte 0xe9 in position 169
+    sheet = campaign / "runsheet.csv"
+    rows = list(csv.reader(sheet.read_text().splitlines()))
+    notes = rows[0].index("notes")
+    rows[1][notes] = "répété, côté moyeu"
+    sheet.write_bytes("\r\n".join(",".join(f'"{c}"' if "," in c else c for c in r)
+                                  for r in rows).encode("cp1252") + b"\r\n")
+    assert read_runsheet(campaign)[0]["notes"] == "répété, côté moyeu"
+
+
+def test_yaml_exponent_without_a_point_is_a_number(campaign, tmp_path):
+    # PyYAML (YAML 1.1) reads 1e2 as the string '1e2': "'1e2' is not of type 'number'"
+    _edit(campaign / "campaign.yaml", "gain: 100.0", "gain: 1e2")
+    s = _run(campaign, tmp_path, "r900-4rev")
+    assert s["status"] == "ok", s
+    assert abs(s["results"]["drive_amplitude_V"] - np.sqrt(2) * 95) < 0.01 * 134.35
