@@ -427,10 +427,10 @@ def process_run(
         flags += qc.check_nonfinite(raw, required, labels)
         for canonical, values in raw.items():
             rails = _adc_range(cfg, full, labels[canonical])
-            # pulses may be rarer than the glitch test's percentiles; a ring-down's drive is cut
-            analog = canonical != "once_per_rev" and not (
-                test == "ringdown" and canonical.startswith("drive"))
-            flags += qc.check_range(values, labels[canonical], rails, glitches=analog)
+            # the glitch test's percentiles describe a steady record's signals; not a pulse
+            # train (pulses may be rarer), nor a ring-down (its signal may be brief)
+            steady = test == "response" and canonical != "once_per_rev"
+            flags += qc.check_range(values, labels[canonical], rails, glitches=steady)
             flags += qc.check_clipping(values, labels[canonical], rails)
         flags += _calibration_flags(cfg, full, raw, units, labels)
         _fatal(record, flags)

@@ -26,8 +26,8 @@ out_of_range                yes    samples beyond the ADC rails (``adc_range``) 
                                    wrong ``adc_range``)
 glitch                      yes    samples more than 50 times the signal's half-range (over 99 %
                                    of its samples) from its median: a spike or corrupt samples
-                                   (analog channels; not the 1/rev pulse, nor a ring-down's
-                                   drive, which is cut)
+                                   (the analog channels of a steady response record; not the 1/rev
+                                   pulse); in every channel, magnitudes above 1e30
 sample_rate_mismatch        yes    the record's rate differs > 1 % from the run sheet's
                                    ``sample_rate_hz`` (else the campaign's)
 time_irregular              yes    a time/X column step deviates > 5 % from the stated interval, or
@@ -83,6 +83,9 @@ CLIP_FRACTION = 0.002
 OUT_OF_RANGE_MARGIN = 0.01
 #: samples this many half-ranges (0.5-99.5 percentile) from the median are a glitch
 GLITCH_FACTOR = 50.0
+#: a sample of larger magnitude is no sensor reading in any unit (a corrupt file; squaring it
+#: overflowed the analysis before)
+ABSURD = 1e30
 DEFAULT_MIN_REVOLUTIONS = 5
 
 #: reader notes (``code: message``) that the outputs carry as warnings
@@ -203,15 +206,25 @@ def check_range(values: np.ndarray, channel: str, rails: tuple[float, float] | N
     hold samples of 1e6 or 1e100 in a channel of a few volts; one of them moves a harmonic's
     amplitude by orders of magnitude, and the record would pass every other check.  With
     ``rails`` (the campaign's ``adc_range``, in the channel's raw unit): samples beyond them by
-    more than :data:`OUT_OF_RANGE_MARGIN` of the range.  With ``glitches``: samples farther than
+    more than :data:`OUT_OF_RANGE_MARGIN` of the range.  Always: magnitudes beyond
+    :data:`ABSURD` (no sensor reads 1e30 in any unit).  With ``glitches`` (a steady record's
+    channels, whose percentiles describe the signal): samples farther than
     :data:`GLITCH_FACTOR` times the signal's half-range (its 0.5-99.5 percentiles) from its
-    median — not for pulse trains, whose pulses may be rarer than 0.5 % of the samples.
+    median — not for pulse trains, whose pulses may be rarer than 0.5 % of the samples, nor for
+    a ring-down, whose signal may occupy less than that of a long quiet record.
     """
     v = np.asarray(values, dtype=float)
     finite = np.isfinite(v)
     if not finite.any():
         return []
     flags = []
+    absurd = finite & (np.abs(v) > ABSURD)
+    if absurd.any():
+        first = int(np.flatnonzero(absurd)[0])
+        return [Flag("glitch", channel,
+                     f"channel {channel!r}: {int(absurd.sum())} samples of magnitude above "
+                     f"{ABSURD:g} (first: sample {first}, {v[first]:.6g}): corrupt samples, no "
+                     "sensor reading", True)]
     if rails is not None:
         lo, hi = min(rails), max(rails)
         margin = OUT_OF_RANGE_MARGIN * (hi - lo)

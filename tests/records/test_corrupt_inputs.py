@@ -139,3 +139,21 @@ def test_yaml_exponent_without_a_point_is_a_number(campaign, tmp_path):
     s = _run(campaign, tmp_path, "r900-4rev")
     assert s["status"] == "ok", s
     assert abs(s["results"]["drive_amplitude_V"] - np.sqrt(2) * 95) < 0.01 * 134.35
+
+
+def test_ringdown_with_a_long_quiet_tail_is_not_a_glitch_but_1e100_is(campaign, tmp_path):
+    # a ring-down whose signal is 0.3 % of a long record: the percentile glitch test would take
+    # the decay for a glitch, so ring-downs get only the absolute bound
+    _edit(campaign / "campaign.yaml", "  Hall: [-10, 10]\n", "")
+    path = campaign / "records" / "rd1.csv"
+    ch, fs = _channels(path)
+    quiet = 60 * ch["Hall"].size
+    hall = np.concatenate([ch["Hall"], np.full(quiet, np.median(ch["Hall"][-100:]))
+                           + 1e-4 * np.random.default_rng(2).standard_normal(quiet)])
+    drive = np.concatenate([ch["Drive"], np.zeros(quiet)])
+    _rewrite(path, Hall=hall, Drive=drive)
+    s = _run(campaign, tmp_path, "rd1")
+    assert s["status"] == "ok", s["error"]
+    hall[1234] = 1e100
+    _rewrite(path, Hall=hall, Drive=drive)
+    _failed(_run(campaign, tmp_path, "rd1"), "rd1.csv", "glitch", "sample 1234")
