@@ -261,6 +261,26 @@ def _unit(unit: str):  # noqa: ANN202 - pint type kept private
         raise InputError(f"unknown unit {unit!r}") from exc
 
 
+#: pint's names of the units of plane angle (a prefix may stand before them: ``milliradian``)
+_ANGLE_UNITS = ("radian", "degree", "arcminute", "arcsecond", "turn", "gradian", "grade")
+
+
+def is_angle_unit(unit: str) -> bool:
+    """Tell whether ``unit`` is a unit of plane angle (``deg``, ``rad``, ``mrad``, ``°``, ...).
+
+    pint treats every dimensionless unit as convertible to radians (``percent``, ``count``, no
+    unit at all); a flap angle needs one that *is* an angle.
+    """
+    if not unit or not str(unit).strip():
+        return False
+    try:
+        parts = dict(_unit(unit)._units)
+    except InputError:
+        return False
+    return len(parts) == 1 and next(iter(parts.values())) == 1 and next(iter(parts)).endswith(
+        _ANGLE_UNITS)
+
+
 def conversion(unit_from: str, unit_to: str) -> tuple[float, float]:
     """Return ``(scale, offset)`` so that ``value_to = scale * value_from + offset``.
 

@@ -3,8 +3,12 @@
 Reads the campaign's processed tables (``test_points.csv``, ``ringdowns.csv`` and the calibrated
 ring-down records) from ``--processed`` (default: ``data/processed/<campaign>`` beside the
 campaign's ``data/raw``); if they are not there, the campaign's records are ingested into it
-first.  Writes ``identified.csv`` and ``identification_points.csv`` there and prints the
-identified parameters; ``--write-rotor FILE`` writes a rotor file with the identified values.
+first, and if they are older than the run sheet, ``campaign.yaml`` or a record, it refuses
+(they would not be this campaign's data).  Writes ``identified.csv`` and
+``identification_points.csv`` to ``--out`` (default: ``identify-cli/`` in the processed folder —
+never over the pipeline's own ``identified.csv``, which a later ``make run`` would not redo) and
+prints the identified parameters; ``--write-rotor FILE`` writes a rotor file with the identified
+values.
 """
 
 from __future__ import annotations
@@ -30,6 +34,9 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument("--processed", default=None,
                    help="folder of the campaign's processed tables (default: "
                    "data/processed/<campaign> beside data/raw); ingested first if empty")
+    p.add_argument("--out", default=None, metavar="DIR",
+                   help="folder for identified.csv and identification_points.csv (default: "
+                   "identify-cli/ in the processed folder)")
     p.add_argument("--write-rotor", default=None, metavar="FILE",
                    help="write a rotor YAML file with the identified values "
                    "(source: identified)")
@@ -40,6 +47,22 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
                    help="also print the per-point table (sensitivities, exclusions)")
     add_json_flag(p)
     return p
+
+
+def _newer_inputs(campaign: Path, table: Path) -> str | None:
+    """Return the first of the campaign's inputs (control files, records) newer than ``table``."""
+    from smartrotor.records.campaign import CAMPAIGN_FILE, RUNSHEET_FILE, list_runs
+
+    made = table.stat().st_mtime
+    files = [campaign / CAMPAIGN_FILE, campaign / RUNSHEET_FILE]
+    files += [campaign / str(r.get("file") or "") for r in list_runs(campaign).values()]
+    for f in files:
+        try:
+            if f.is_file() and f.stat().st_mtime > made:
+                return str(f)
+        except OSError:
+            continue
+    return None
 
 
 def _processed_dir(campaign: Path, given: str | None) -> Path:
@@ -90,14 +113,22 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
             (processed / "ringdowns.csv").is_file()):
         _ingest(folder, processed)
         ingested = True
+    else:
+        stale = _newer_inputs(folder, processed / "test_points.csv")
+        if stale:
+            raise ConfigError(f"{processed}: the processed tables are older than {stale}; run "
+                              "`make run` first, or give --processed an empty folder")
+    if args.write_rotor and Path(args.write_rotor).is_dir():
+        raise ConfigError(f"--write-rotor {args.write_rotor}: is a folder; give a file name")
+    out_dir = Path(args.out) if args.out else processed / "identify-cli"
     kw = {} if args.threshold is None else {"threshold": args.threshold}
-    rows = ident.identify_campaign(folder, processed, **kw)
+    rows = ident.identify_campaign(folder, processed, out_dir=out_dir, **kw)
     out: dict[str, Any] = {
         "campaign": folder.name,
         "processed": str(processed),
         "ingested": ingested,
-        "identified_csv": str(processed / ident.IDENTIFIED_FILE),
-        "points_csv": str(processed / ident.POINTS_FILE),
+        "identified_csv": str(out_dir / ident.IDENTIFIED_FILE),
+        "points_csv": str(out_dir / ident.POINTS_FILE),
         "parameters": [
             {"parameter": r["parameter"], "value": _number(r["value"]),
              "ci_low": _number(r["ci_low"]), "ci_high": _number(r["ci_high"]),
@@ -110,7 +141,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         keep = ("run_id", "kind", "parameter", "used", "exclusion", "dlnA_dlnmu",
                 "residual_pct", "zeta_decay", "mu")
         out["points"] = [{k: p.get(k) for k in keep if p.get(k) not in (None, "")}
-                         for p in read_csv(processed / ident.POINTS_FILE)]
+                         for p in read_csv(out_dir / ident.POINTS_FILE)]
     if args.write_rotor:
         try:
             path = ident.write_identified_rotor(rotor_file(camp), rows, args.write_rotor,
@@ -118,6 +149,9 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         except InputError as exc:
             out["rotor_file"] = None
             out["rotor_file_error"] = str(exc)
+        except OSError as exc:
+            raise ConfigError(f"--write-rotor {args.write_rotor}: cannot write it "
+                              f"({exc.strerror or exc})") from exc
         else:
             out["rotor_file"] = str(path)
     return out

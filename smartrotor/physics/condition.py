@@ -26,9 +26,15 @@ from smartrotor.units import METRE_PER_MIL, rpm_to_rad_s
 #: the blade's aerodynamics are subsonic (Prandtl-Glauert, the compressible indicial set): the
 #: hover tip Mach number must stay below this
 MAX_TIP_MACH = 0.95
-#: the highest drive frequency taken [Hz]: benders are driven at 1-200 Hz, the model's actuator
-#: modes lie below 1 kHz; a run sheet's 1e308 Hz reached the solvers as an overflow
+#: the drive frequencies taken [Hz]: benders are driven at 1-200 Hz (the paper: 5-100 Hz), the
+#: model's actuator modes lie below 1 kHz.  A run sheet's 1e308 Hz reached the solvers as an
+#: overflow; below 1 Hz one period holds so many cycles of the actuator's modes that the friction
+#: solution refines for minutes (0.1 Hz: over 100 s, and it stalled a campaign's predictions)
+MIN_EXCITATION_HZ = 1.0
 MAX_EXCITATION_HZ = 1.0e4
+#: the largest ac-bias ratio N taken (the circuit of paper Fig. 22, used at 3:1): the drive
+#: along the poling direction grows with N, and N = 30 gave a flap amplitude of 83 deg as ok
+MAX_AC_BIAS = 10.0
 
 __all__ = ["COUPLINGS", "ENVIRONMENTS", "FLAP_LOADS", "Condition", "Overrides", "operating_point"]
 
@@ -75,12 +81,14 @@ class Condition:
         checks = [
             (math.isfinite(self.omega) and self.omega >= 0,
              f"rotor speed must be >= 0 (got {self.omega!r} rad/s)"),
-            (math.isfinite(self.excitation_hz) and self.excitation_hz > 0,
-             f"excitation frequency must be > 0 Hz (got {self.excitation_hz!r})"),
+            (math.isfinite(self.excitation_hz)
+             and MIN_EXCITATION_HZ <= self.excitation_hz <= MAX_EXCITATION_HZ,
+             f"the excitation frequency must be in [{MIN_EXCITATION_HZ:g}, "
+             f"{MAX_EXCITATION_HZ:g}] Hz (got {self.excitation_hz!r})"),
             (math.isfinite(self.voltage_rms) and self.voltage_rms >= 0,
              f"voltage_rms must be >= 0 V (got {self.voltage_rms!r})"),
-            (math.isfinite(self.ac_bias) and self.ac_bias >= 1,
-             f"ac_bias must be >= 1 (1 = pure sine; got {self.ac_bias!r})"),
+            (math.isfinite(self.ac_bias) and 1 <= self.ac_bias <= MAX_AC_BIAS,
+             f"ac_bias must be in [1, {MAX_AC_BIAS:g}] (1 = pure sine; got {self.ac_bias!r})"),
             (math.isfinite(self.collective) and abs(self.collective) <= math.radians(30),
              f"collective must be within +-30 deg (got {math.degrees(self.collective):.4g} deg)"),
             (self.environment in ENVIRONMENTS,
@@ -220,10 +228,6 @@ def operating_point(rotor: Rotor, rpm: float, excitation_hz: float | None = None
         if rpm <= 0:
             raise InputError("a harmonic of the rotor speed needs rpm > 0; give excitation_hz")
         excitation_hz = harmonic * rpm / 60.0
-    if not (isinstance(excitation_hz, (int, float)) and math.isfinite(excitation_hz)
-            and 0 < excitation_hz <= MAX_EXCITATION_HZ):
-        raise InputError(f"the excitation frequency must be in (0, {MAX_EXCITATION_HZ:g}] Hz "
-                         f"(got {excitation_hz!r})")
     v = rotor.drive.rated_voltage_rms if voltage_rms is None else voltage_rms
     pressure = None if pressure_mbar is None else 100.0 * pressure_mbar
     condition = Condition(omega=rpm_to_rad_s(rpm), excitation_hz=float(excitation_hz),

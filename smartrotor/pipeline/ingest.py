@@ -440,6 +440,9 @@ def process_run(
             raise RecordError(_named(exc, source)) from exc
         channels = {k: (c.data, c.unit) for k, c in calibrated.items()}
         data = {k: c.data for k, c in calibrated.items()}
+        if "flap" in data:
+            flags += qc.check_flap_angle(data["flap"], labels.get("flap", "flap"))
+            _fatal(record, flags)
         min_revs = int(cfg.data.get("min_revolutions", qc.DEFAULT_MIN_REVOLUTIONS))
         try:
             if test == "response":

@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from smartrotor.errors import ConfigError, InputError
-from smartrotor.units import convert, to_coherent_si
+from smartrotor.units import convert, is_angle_unit, to_coherent_si
 
 #: SI unit of each calibrated canonical channel
 SI_UNITS = {"flap": "radian", "once_per_rev": "V", "drive": "V", "drive_s1": "V",
@@ -70,6 +70,12 @@ def apply_channel_calibration(
         else:
             q, unit = v, file_unit
         target = SI_UNITS.get(name)
+        if target == "radian" and not is_angle_unit(unit):
+            # pint converts any dimensionless unit (and none at all) to radians: volts of a
+            # Hall sensor without a calibration were read as radians (32 deg for 4.5 deg)
+            raise InputError(f"the {name} channel must come out as an angle, but its unit is "
+                             f"{unit!r}" + ("" if cal else " and it has no calibration")
+                             + "; give a calibration with unit deg or rad")
         if target is None or unit == "":
             data, si = to_coherent_si(q, unit) if unit else (q, "")
         else:

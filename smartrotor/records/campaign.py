@@ -401,6 +401,17 @@ def load_campaign(folder: str | Path) -> CampaignConfig:
     if problems:
         raise CampaignError(problems)
     warnings = []
+    if isinstance(channels, dict):
+        # a key that names no mapped channel is a typo ('Hal') or the rails of an unused DAQ
+        # channel: said, so that a typo does not switch a channel's checks off unseen
+        for section in ("adc_range", "units"):
+            entries = data.get(section)
+            if isinstance(entries, dict):
+                warnings += [Problem(where, None, f"{section}/{k}",
+                                     f"{k!r} names no channel of 'channels' (mapped: "
+                                     f"{', '.join(map(str, channels))}): its {section} applies "
+                                     "to nothing (a typo?)", fatal=False)
+                             for k in entries if k not in channels]
     given = data.get("name")
     if given is not None and str(given) != folder.name:
         warnings.append(Problem(where, None, "name",

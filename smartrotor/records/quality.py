@@ -37,6 +37,8 @@ time_unit_assumed           no     CSV time column without unit (seconds assumed
                                    check it against
 calibration_not_monotonic   yes    a calibration polynomial (or zero gain) is not strictly
                                    monotonic over the ADC range (``adc_range``, else the samples)
+implausible_flap_angle      yes    the calibrated flap angle beyond ±90° (a calibration off by a
+                                   factor, or in the wrong unit)
 too_few_revolutions         yes    fewer whole revolutions than ``min_revolutions`` (default 5)
 pulse_missing               yes    rpm > 0 but no 1/rev pulse train found
 pulse_irregular             yes*   1/rev periods deviate > 5 % (warning) or > 25 % (fatal)
@@ -83,6 +85,8 @@ CLIP_FRACTION = 0.002
 OUT_OF_RANGE_MARGIN = 0.01
 #: samples this many half-ranges (0.5-99.5 percentile) from the median are a glitch
 GLITCH_FACTOR = 50.0
+#: calibrated flap angles beyond this [rad] (90 deg) are no trailing-edge flap deflection
+MAX_FLAP_RAD = math.pi / 2
 #: a sample of larger magnitude is no sensor reading in any unit (a corrupt file; squaring it
 #: overflowed the analysis before)
 ABSURD = 1e30
@@ -251,6 +255,22 @@ def check_range(values: np.ndarray, channel: str, rails: tuple[float, float] | N
                                   f"samples lie in [{p_lo:.6g}, {p_hi:.6g}]): a spike or "
                                   "corrupt samples", True))
     return flags
+
+
+def check_flap_angle(flap_rad: np.ndarray, channel: str) -> list[Flag]:
+    """Flag calibrated flap angles no trailing-edge flap reaches (beyond ±90°; fatal).
+
+    The range check sees the raw volts; a calibration off by a factor (a gain of 7.6e6 for 7.6)
+    gave a flap amplitude of 4.3e6° as ok.
+    """
+    v = np.asarray(flap_rad, dtype=float)
+    v = v[np.isfinite(v)]
+    if v.size and float(np.max(np.abs(v))) > MAX_FLAP_RAD:
+        return [Flag("implausible_flap_angle", channel,
+                     f"calibrated flap angle reaches {math.degrees(float(np.max(np.abs(v)))):.4g}"
+                     f" deg in channel {channel!r}: beyond ±{math.degrees(MAX_FLAP_RAD):g} deg "
+                     "no flap deflects (check the calibration and its unit)", True)]
+    return []
 
 
 def check_sample_rate(rate: float, expected_hz: float | None, source: str) -> list[Flag]:

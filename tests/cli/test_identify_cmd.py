@@ -54,3 +54,26 @@ def test_identify_bad_folder_gives_one_line_per_problem(tmp_path, capsys):
     # one line per problem, each a complete error naming the file
     assert len(err) == 2 and all(line.startswith("smartrotor identify: error: ") and
                                  "campaign.yaml" in line for line in err)
+
+
+def test_identify_keeps_off_the_pipelines_tables_and_refuses_stale_ones(campaign, capsys,
+                                                                         tmp_path):
+    # fuzzing (session 11): the command wrote over the pipeline's identified.csv (which a later
+    # `make run` did not redo), read tables older than the run sheet without a word, and gave a
+    # traceback for --write-rotor naming a folder
+    import os
+    import time
+
+    processed = campaign.parent.parent / "processed" / "camp"
+    assert main(["identify", str(campaign), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["identified_csv"] == str(processed / "identify-cli" / "identified.csv")
+    assert not (processed / "identified.csv").exists()
+    assert main(["identify", str(campaign), "--write-rotor", str(tmp_path)]) == 2
+    assert "is a folder" in capsys.readouterr().err
+    sheet = campaign / "runsheet.csv"
+    later = time.time() + 10
+    os.utime(sheet, (later, later))
+    assert main(["identify", str(campaign)]) == 2
+    err = capsys.readouterr().err
+    assert "older than" in err and "runsheet.csv" in err and "\n" not in err.strip()

@@ -21,7 +21,7 @@ def test_tip_mach_limit(mach):
         operating_point(mach, 1.01 * rpm_limit, excitation_hz=10)
 
 
-@pytest.mark.parametrize("hz", [0.0, -1.0, math.inf, math.nan, 1e308, 1.0001e4])
+@pytest.mark.parametrize("hz", [0.0, -1.0, 0.1, 0.999, math.inf, math.nan, 1e308, 1.0001e4])
 def test_excitation_frequency_out_of_range(mach, hz):
     with pytest.raises(InputError, match="excitation frequency"):
         operating_point(mach, 2000, excitation_hz=hz)
@@ -30,3 +30,10 @@ def test_excitation_frequency_out_of_range(mach, hz):
 def test_excitation_frequency_from_a_harmonic_is_checked_too(mach):
     with pytest.raises(InputError, match="excitation frequency"):
         operating_point(mach, 2000, harmonic=1e306)
+
+
+def test_ac_bias_range(mach):
+    operating_point(mach, 2000, excitation_hz=10, ac_bias=10)
+    for n in (0.5, 10.5, 30, 1e9, math.nan):
+        with pytest.raises(InputError, match="ac_bias"):
+            operating_point(mach, 2000, excitation_hz=10, ac_bias=n)

@@ -157,3 +157,35 @@ def test_ringdown_with_a_long_quiet_tail_is_not_a_glitch_but_1e100_is(campaign, 
     hall[1234] = 1e100
     _rewrite(path, Hall=hall, Drive=drive)
     _failed(_run(campaign, tmp_path, "rd1"), "rd1.csv", "glitch", "sample 1234")
+
+
+def test_flap_channel_must_come_out_as_an_angle(campaign, tmp_path):
+    # fuzzing round 2: without a calibration the Hall volts were read as radians (32 deg for
+    # 4.5), and pint converts any dimensionless unit (percent, count, none) to radians
+    yaml_path = campaign / "campaign.yaml"
+    text = yaml_path.read_text()
+    assert "    unit: deg\n" in text
+    for unit in ("percent", "count", "''"):
+        yaml_path.write_text(text.replace("    unit: deg\n", f"    unit: {unit}\n", 1))
+        _failed(_run(campaign, tmp_path, "r2000-10hz"), "flap", "angle")
+    yaml_path.write_text(text)
+    assert _run(campaign, tmp_path, "r2000-10hz")["status"] == "ok"
+
+
+def test_calibration_off_by_a_factor_gives_no_flap_angle_of_millions(campaign, tmp_path):
+    # a polynomial slope of 7.6e6 for 7.6 gave a flap amplitude of 4.3e6 deg as ok
+    yaml_path = campaign / "campaign.yaml"
+    text = yaml_path.read_text()
+    start = text.index("polynomial: [") + len("polynomial: [")
+    coeffs = text[start:text.index("]", start)].split(",")
+    coeffs[1] = f" {float(coeffs[1]) * 1e6:g}"
+    yaml_path.write_text(text[:start] + ",".join(coeffs) + text[text.index("]", start):])
+    _failed(_run(campaign, tmp_path, "r2000-10hz"), "implausible_flap_angle", "Hall")
+
+
+def test_adc_range_key_naming_no_channel_is_said(campaign):
+    from smartrotor.records.campaign import load_campaign
+
+    _edit(campaign / "campaign.yaml", "  Hall: [-10, 10]\n", "  Hal: [-10, 10]\n")
+    warnings = load_campaign(campaign).warnings
+    assert any(w.key == "adc_range/Hal" and "names no channel" in w.message for w in warnings)
