@@ -44,7 +44,7 @@ import numpy as np
 from scipy import special
 
 from smartrotor.config import Rotor, load_rotor
-from smartrotor.errors import InputError, SmartrotorError
+from smartrotor.errors import ConfigError, InputError, SmartrotorError
 from smartrotor.fileio import atomic_write_text, csv_number, read_csv, write_csv
 from smartrotor.physics._blas import single_threaded
 from smartrotor.physics.condition import Overrides, operating_point
@@ -57,7 +57,7 @@ from smartrotor.physics.solve.fet import (
     solve_fet,
     solve_periodic,
 )
-from smartrotor.pipeline.campaigns import rotor_file
+from smartrotor.pipeline.campaigns import rotor_file, rotor_problems
 from smartrotor.pipeline.points import ENVIRONMENT, conditions
 from smartrotor.records.campaign import load_campaign
 from smartrotor.units import rpm_to_rad_s, yes_no
@@ -1164,6 +1164,9 @@ def identify_campaign(campaign_dir: str | Path, processed_dir: str | Path,
     folder = Path(campaign_dir)
     name = folder.name
     camp = load_campaign(folder)
+    problems = rotor_problems(camp)     # a rotor file outside the campaign, unsafe or invalid
+    if problems:
+        raise ConfigError("; ".join(str(p) for p in problems))
     rotor = load_rotor(rotor_file(camp))
     facility = camp.data["facility"]
     processed = Path(processed_dir)

@@ -47,8 +47,8 @@ rpm_mismatch                yes*   measured rpm vs run sheet: > 2 % warning, > 5
                                    ``min_revolutions`` regular revolutions
 drive_frequency_mismatch    yes*   drive frequency vs ``excitation_hz``: > 1 % warning, > 5 % fatal
 voltage_mismatch            no**   drive amplitude vs ``voltage_rms`` (and ``ac_bias``) > 5 %
-                                   (**excluded from identification); fatal when the run sheet
-                                   says 0 V and the drive carries more than 1 V
+                                   (**excluded from identification); fatal beyond 50 %, and
+                                   when the run sheet says 0 V and the drive carries over 1 V
 truncated_last_line         no     a text record did not end with an end of line: its last row,
                                    cut, is dropped
 truncated_file              no     a TDMS file whose last segment was cut (npTDMS reads the
@@ -78,6 +78,8 @@ DRIVE_FREQUENCY_FATAL = 0.05
 SAMPLE_RATE_TOLERANCE = 0.01
 TIME_IRREGULARITY_FATAL = 0.05
 VOLTAGE_TOLERANCE = 0.05
+#: drive amplitude off the run sheet's by more than this fraction: fatal
+VOLTAGE_FATAL = 0.5
 #: drive fundamental [V] above which a run sheet's voltage_rms 0 is contradicted (fatal)
 ZERO_DRIVE_V = 1.0
 CLIP_FRACTION = 0.002
@@ -355,10 +357,12 @@ def check_voltage(measured_amplitude: float, voltage_rms: float | None, ac_bias:
     expected = math.sqrt(2.0) * voltage_rms * ((n + 1.0) / 2.0 if canonical != "drive" else 1.0)
     dev = abs(measured_amplitude - expected) / expected
     if dev > VOLTAGE_TOLERANCE:
+        # off by more than half: not the drive the run sheet says (1e-9 V against a 134 V
+        # drive was predicted at 1e-9 V), so fatal; a few per cent: a warning
         return [Flag("voltage_mismatch", channel,
                      f"drive fundamental {measured_amplitude:.4g} V, run sheet voltage_rms "
                      f"{voltage_rms:g} V (ac_bias {n:g}) means {expected:.4g} V "
-                     f"({100 * dev:.3g} % off)")]
+                     f"({100 * dev:.3g} % off)", dev > VOLTAGE_FATAL)]
     return []
 
 

@@ -134,6 +134,20 @@ def formats_markdown() -> str:
     return "\n".join(lines)
 
 
+def _not_found(path: Path) -> str:
+    """Why ``path`` is not a record file: a folder, a name that differs in case, or absent."""
+    if path.is_dir():
+        return "is a folder, not a record file"
+    try:
+        near = [p.name for p in path.parent.iterdir() if p.name.lower() == path.name.lower()]
+    except OSError:
+        near = []
+    if near:
+        return (f"record file not found; {near[0]!r} differs only in case (file names are "
+                "case-sensitive)")
+    return "record file not found"
+
+
 def read_record(path: str | Path) -> Record:
     """Read a test record in any registered format (chosen by the file's suffix).
 
@@ -155,7 +169,7 @@ def read_record(path: str | Path) -> Record:
     """
     path = Path(path)
     if not path.is_file():
-        raise RecordError(f"{path}: record file not found")
+        raise RecordError(f"{path}: {_not_found(path)}")
     fmt = format_of(path)
     if fmt is None:
         raise RecordError(f"{path}: unknown record format {path.suffix!r} "

@@ -416,3 +416,19 @@ def test_points_without_drive_are_excluded_from_the_mu_fit(froude):
     model = assemble(froude, operating_point(froude, 900, excitation_hz=30, voltage_rms=0)[0])
     amp, slope, _ = ident.amplitude_and_slope(model, 0.1)
     assert amp == 0.0 and slope == 0.0
+
+
+def test_identify_campaign_refuses_a_rotor_file_outside_the_campaign(campaign, tmp_path):
+    # the pipeline and `check` refused it; the identification (and its command) fitted with it
+    from smartrotor.config import resolve_rotor_path
+    from smartrotor.errors import ConfigError
+    from smartrotor.pipeline.identify import identify_campaign
+
+    outside = tmp_path / "rotor.yaml"
+    outside.write_text(resolve_rotor_path("froude").read_text())
+    text = (campaign / "campaign.yaml").read_text()
+    start = text.index("rotor: ")
+    end = text.index("\n", start)
+    (campaign / "campaign.yaml").write_text(text[:start] + f"rotor: {outside}" + text[end:])
+    with pytest.raises(ConfigError, match="rotor"):
+        identify_campaign(campaign, tmp_path / "processed")

@@ -189,3 +189,39 @@ def test_adc_range_key_naming_no_channel_is_said(campaign):
     _edit(campaign / "campaign.yaml", "  Hall: [-10, 10]\n", "  Hal: [-10, 10]\n")
     warnings = load_campaign(campaign).warnings
     assert any(w.key == "adc_range/Hal" and "names no channel" in w.message for w in warnings)
+
+
+def test_decimal_comma_file_with_a_dot_in_a_number_is_refused(tmp_path):
+    # fuzzing round 2: '1.380' (1380 with a thousands separator) beside '-883' was read as 1.38
+    from smartrotor.errors import RecordError
+    from smartrotor.records.registry import read_record
+
+    path = tmp_path / "german.csv"
+    rows = ["Time [s];Hall [V];Bal1 [uV]"] + [f"{i / 1000:.3f};2,5;-883".replace(".", ",")
+                                              for i in range(50)]
+    rows[10] = "0,009;2,5;1.380"
+    path.write_text("\n".join(rows) + "\n")
+    try:
+        read_record(path)
+    except RecordError as exc:
+        text = str(exc)
+    else:
+        raise AssertionError("read a '.' in a decimal-comma file")
+    assert "german.csv line 11" in text and "Bal1" in text and "'1.380'" in text
+    path.write_text("\n".join(r for i, r in enumerate(rows) if i != 10) + "\n")
+    assert read_record(path).channels                      # without it the file reads
+
+
+def test_record_named_in_another_case_or_a_folder_is_said(campaign, tmp_path):
+    _edit(campaign / "runsheet.csv", "r2000-10hz,records/c.csv,", "r2000-10hz,records/C.csv,")
+    _failed(_run(campaign, tmp_path, "r2000-10hz"), "'c.csv' differs only in case")
+    (campaign / "records" / "d.csv").mkdir()
+    _edit(campaign / "runsheet.csv", "r2000-10hz,records/C.csv,", "r2000-10hz,records/d.csv,")
+    _failed(_run(campaign, tmp_path, "r2000-10hz"), "is a folder")
+
+
+def test_drive_far_from_the_run_sheet_voltage_fails(campaign, tmp_path):
+    # 1e-9 V on the run sheet against a 134 V drive was a warning, and predicted at 1e-9 V
+    _edit(campaign / "runsheet.csv", "r900-4rev,records/a.tdms,response,f,900,60,95,",
+          "r900-4rev,records/a.tdms,response,f,900,60,1e-9,")
+    _failed(_run(campaign, tmp_path, "r900-4rev"), "voltage_mismatch")

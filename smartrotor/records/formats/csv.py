@@ -219,6 +219,16 @@ def _is_unit_cell(cell: str) -> bool:
 
 def _to_array(path: Path, table: list[tuple[int, list[str]]], names: list[str],
               comma: bool) -> np.ndarray:
+    if comma:
+        # with a decimal comma, a '.' is a thousands separator ('1.380' = 1380) or a decimal
+        # point: 1.380 was read as 1.38 beside -883 read right (a thrust 3.7 times too low)
+        for i, row in table:
+            for name, c in zip(names, row, strict=False):
+                if "." in c and c.strip().lower() not in ("nan", "inf", "-inf", "+inf"):
+                    raise RecordError(
+                        f"{path} line {i}: column {name!r}: {c!r} has a '.' in a file with "
+                        "decimal commas (a thousands separator, or a decimal point?); write the "
+                        "numbers without thousands separators")
     cells = [[(c.replace(",", ".") if comma else c) or "nan" for c in row] for _, row in table]
     try:
         return np.array(cells, dtype=float)
