@@ -172,10 +172,15 @@ def calibrate(
     out: dict[str, Channel] = {}
     balance_in = {k: raw[k] for k in ("balance_1", "balance_2", "balance_3") if k in raw}
     if balance_in:
-        if len(balance_in) != 3 or "balance" not in calibration:
+        missing = [k for k in ("balance_1", "balance_2", "balance_3") if k not in balance_in]
+        if missing:
             raise ConfigError(
-                "balance channels need all of balance_1..3 and a 'balance' calibration entry"
-            )
+                f"the rotating balance needs all three bridges: {', '.join(missing)} not in the "
+                f"record (have {', '.join(sorted(balance_in))}; check campaign.yaml 'channels' "
+                "and the record's channel names)")
+        if "balance" not in calibration:
+            raise ConfigError("balance channels are mapped but campaign.yaml 'calibration' has "
+                              "no 'balance' entry (the 3x3 matrix)")
         out.update(apply_balance(balance_in, file_units, calibration["balance"]))
     for name, values in raw.items():
         if name.startswith("balance_"):

@@ -225,3 +225,23 @@ def test_drive_far_from_the_run_sheet_voltage_fails(campaign, tmp_path):
     _edit(campaign / "runsheet.csv", "r900-4rev,records/a.tdms,response,f,900,60,95,",
           "r900-4rev,records/a.tdms,response,f,900,60,1e-9,")
     _failed(_run(campaign, tmp_path, "r900-4rev"), "voltage_mismatch")
+
+
+def test_tdms_start_properties_that_are_no_number_or_time_are_conflicts(tmp_path):
+    # fuzzing round 2: wf_start_offset "abc" (or NaN) was read as 0 and a wf_start_time of
+    # "garbage" turned the absolute-start comparison off, both silently
+    from nptdms import ChannelObject, TdmsWriter
+
+    data = np.sin(np.linspace(0, 20, 2000))
+    for props, word in (({"wf_start_offset": "abc"}, "wf_start_offset"),
+                        ({"wf_start_time": "garbage"}, "wf_start_time"),
+                        ({}, None)):
+        path = tmp_path / f"rec{len(props)}{word}.tdms"
+        with TdmsWriter(str(path)) as writer:
+            writer.write_segment([ChannelObject("g", "Hall", data,
+                                                properties={"wf_increment": 0.001, **props})])
+        info = next(iter(read_record(path).info.values()))
+        if word is None:
+            assert info.rate_conflict == "" and info.rate_hz == 1000.0
+        else:
+            assert word in info.rate_conflict and "Hall" in info.rate_conflict

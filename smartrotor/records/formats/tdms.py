@@ -54,6 +54,14 @@ def _iso(value: Any) -> str:
         return str(value)
 
 
+def _is_time(value: Any) -> bool:
+    """Tell whether a ``wf_start_time`` property reads as a time (``np.datetime64``)."""
+    try:
+        return not np.isnat(np.datetime64(value, "ns"))
+    except (TypeError, ValueError):
+        return False
+
+
 def _steps(t: np.ndarray) -> tuple[float, float]:
     """Rate [Hz] and irregularity of a time vector [s] (NaN rate if not increasing)."""
     t = np.asarray(t, dtype=float)
@@ -223,9 +231,18 @@ def _read_channels(path: Path, tdms: Any, warned: _NptdmsWarnings
             elif kind == "timestamp":
                 rate, irregular = _steps(relative[key])
                 source = "timestamps"
-            t0 = _finite(props.get("wf_start_offset", 0.0) or 0.0)
-            t0 = t0 if math.isfinite(t0) else 0.0
-            start = _iso(props.get("wf_start_time"))
+            offset = props.get("wf_start_offset", 0.0)
+            t0 = _finite(offset or 0.0)
+            if not math.isfinite(t0):
+                # a start that is not a number was read as 0, silently shifting the channel
+                conflict = conflict or (f"wf_start_offset {offset!r} of channel {ch.name!r} is "
+                                        "not a finite number of seconds")
+                t0 = 0.0
+            stamp = props.get("wf_start_time")
+            start = _iso(stamp)
+            if stamp is not None and not _is_time(stamp):
+                conflict = conflict or (f"wf_start_time {stamp!r} of channel {ch.name!r} is not "
+                                        "a time")
             if kind == "timestamp" and np.any(~np.isnat(raw)):
                 start = _iso(raw[~np.isnat(raw)][0])
             channels[key] = values
