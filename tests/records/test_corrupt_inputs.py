@@ -245,3 +245,26 @@ def test_tdms_start_properties_that_are_no_number_or_time_are_conflicts(tmp_path
             assert info.rate_conflict == "" and info.rate_hz == 1000.0
         else:
             assert word in info.rate_conflict and "Hall" in info.rate_conflict
+
+
+def test_lvm_with_decimal_commas_and_no_decimal_separator_line_is_said(tmp_path):
+    # fuzzing round 2: lvm-read evaluated '0,001' and the message was a Python SyntaxError
+    import re
+
+    from smartrotor.errors import RecordError
+    from smartrotor.records.writers import write_lvm
+
+    path = tmp_path / "comma.lvm"
+    write_lvm(path, {"Hall": np.sin(np.linspace(0, 20, 500))}, 1000.0, {"Hall": "V"})
+    text = path.read_text()
+    lines = [ln for ln in text.splitlines() if not ln.startswith("Decimal_Separator")]
+    text = "\n".join(re.sub(r"(\d)\.(\d)", r"\1,\2", ln) for ln in lines) + "\n"
+    path.write_text(text)
+    try:
+        read_record(path)
+    except RecordError as exc:
+        message = str(exc)
+    else:
+        message = ""
+    assert "comma.lvm" in message and "Decimal_Separator" in message, message
+    assert "SyntaxError" not in message

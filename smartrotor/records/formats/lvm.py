@@ -25,6 +25,7 @@ What LabVIEW writes, and how it is read:
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 from typing import Any
 
@@ -35,6 +36,8 @@ from smartrotor.records.record import ChannelInfo, Record
 from smartrotor.records.registry import register_format
 from smartrotor.records.text import decode_text
 
+#: a number written with a decimal comma (``0,001``, ``1,000000E-3``)
+_COMMA_NUMBER = re.compile(r"\d,\d")
 #: relative difference between an X column's median step and Delta_X that is a conflict
 X_STEP_CONFLICT = 0.01
 
@@ -117,6 +120,14 @@ def read_lvm(path: str | Path) -> Record:
         raise RecordError(f"{path}: LVM file has a channel header but no data (no 'X_Value' "
                           f"column-name row and no rows after it; was the file cut?)") from exc
     except Exception as exc:
+        if not _header_value(text, "Decimal_Separator") and not _header_value(
+                text, "Separator").startswith("Comma") and any(
+                line.startswith(("Delta_X", "X0")) and _COMMA_NUMBER.search(line)
+                for line in text.splitlines()):
+            # lvm-read evaluates '0,001' as Python and fails before the check below can say it
+            raise RecordError(f"{path}: the LVM numbers use decimal commas ('Delta_X' or 'X0') "
+                              "but the header has no 'Decimal_Separator' line; add the line "
+                              "'Decimal_Separator<TAB>,'") from exc
         raise RecordError(f"{path}: not a readable LVM file ({type(exc).__name__}: "
                           f"{exc})") from exc
     if _header_value(text, "Separator").startswith("Comma") and \
