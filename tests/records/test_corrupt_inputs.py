@@ -10,20 +10,14 @@ ADC range (±10 V), and the run-sheet values the records were written for.
 import csv
 
 import numpy as np
+from record_cases import channels as _channels
+from record_cases import edit as _edit
+from record_cases import failed
+from record_cases import run as _run
 
-from smartrotor.pipeline.ingest import process_run
 from smartrotor.records.campaign import read_runsheet, runsheet_problems
 from smartrotor.records.registry import read_record
 from smartrotor.rig.sensors import write_record
-
-
-def _run(campaign, tmp_path, run_id):
-    return process_run(campaign, run_id, tmp_path / f"{run_id}.h5", tmp_path / f"{run_id}.json")
-
-
-def _channels(path):
-    rec = read_record(path)
-    return {k.rsplit("/", 1)[-1]: v.copy() for k, v in rec.channels.items()}, rec.sample_rate_hz
 
 
 def _rewrite(path, **changes):
@@ -33,17 +27,9 @@ def _rewrite(path, **changes):
     return ch
 
 
-def _edit(path, old, new):
-    text = path.read_text()
-    assert old in text, old
-    path.write_text(text.replace(old, new, 1))
-
-
 def _failed(s, *words):
-    assert s["status"] == "failed", s
+    failed(s, *words)
     assert "internal error" not in s["error"], s["error"]
-    for w in words:
-        assert w in s["error"], (w, s["error"])
 
 
 def test_samples_beyond_the_adc_rails_fail_the_record(campaign, tmp_path):
@@ -194,7 +180,6 @@ def test_adc_range_key_naming_no_channel_is_said(campaign):
 def test_decimal_comma_file_with_a_dot_in_a_number_is_refused(tmp_path):
     # fuzzing round 2: '1.380' (1380 with a thousands separator) beside '-883' was read as 1.38
     from smartrotor.errors import RecordError
-    from smartrotor.records.registry import read_record
 
     path = tmp_path / "german.csv"
     rows = ["Time [s];Hall [V];Bal1 [uV]"] + [f"{i / 1000:.3f};2,5;-883".replace(".", ",")

@@ -8,36 +8,20 @@ run-sheet values the records were written for.
 
 import numpy as np
 import pytest
+from record_cases import channels as _channels
+from record_cases import edit as _edit
+from record_cases import failed as _failed
+from record_cases import run as _run
 
-from smartrotor.pipeline.ingest import process_run
 from smartrotor.records.registry import read_record
 from smartrotor.records.writers import write_csv, write_lvm, write_tdms
 from smartrotor.rig.sensors import synthetic_amplitude_deg, write_record
-
-
-def _run(campaign, tmp_path, run_id):
-    return process_run(campaign, run_id, tmp_path / f"{run_id}.h5", tmp_path / f"{run_id}.json")
 
 
 def _codes(s):
     return [f["code"] for f in s["quality_flags"]]
 
 
-def _channels(path):
-    rec = read_record(path)
-    return {k.rsplit("/", 1)[-1]: v.copy() for k, v in rec.channels.items()}, rec.sample_rate_hz
-
-
-def _edit(path, old, new):
-    text = path.read_text()
-    assert old in text, old
-    path.write_text(text.replace(old, new, 1))
-
-
-def _failed(s, *words):
-    assert s["status"] == "failed", s
-    for w in words:
-        assert w in s["error"], (w, s["error"])
 
 
 def test_unmapped_channels_at_other_rates_are_listed_not_judged(campaign, tmp_path):
