@@ -19,4 +19,12 @@ class InputError(SmartrotorError):
 
 
 class RecordError(SmartrotorError):
-    """A raw test record cannot be read or fails a fatal quality check (names file and channel)."""
+    """A raw test record cannot be read or fails a fatal quality check (names file and channel).
+
+    ``code`` is the quality code of the failure where the raiser knows it (e.g.
+    ``"unsynchronised_channels"``), else None.
+    """
+
+    def __init__(self, message: str, code: str | None = None) -> None:
+        super().__init__(message)
+        self.code = code

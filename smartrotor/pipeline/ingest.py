@@ -405,7 +405,7 @@ def process_run(
         try:
             record = full.select(list(labels.values()), resample=cfg.resample)
         except RecordError as exc:
-            code = "empty_channel" if "empty" in str(exc) else "mixed_rates"
+            code = exc.code or "mixed_rates"
             flags.append(qc.Flag(code, "*", str(exc).split(": ", 1)[-1], True))
             raise
         inv = {v: k for k, v in labels.items()}

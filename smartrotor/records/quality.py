@@ -15,6 +15,11 @@ missing_channel             yes*   a channel the test needs is not mapped or not
                                    (*warning for an optional mapped channel)
 empty_channel               yes    a mapped channel holds no samples
 mixed_rates                 yes    mapped channels at different rates (unless ``resample: true``)
+unsynchronised_channels     yes    mapped channels start at different times (by half a sample or
+                                   more): not sampled together, their phases would be shifted
+no_sample_rate              yes    a mapped channel states no sample rate (no TDMS
+                                   ``wf_increment``, LVM ``Delta_X`` or time column), or
+                                   contradictory ones
 nonfinite                   yes*   NaN/Inf samples in a used channel (*warning if optional)
 flat_channel                yes*   every sample of a used channel equal (dead or saturated
                                    sensor; *warning if optional)

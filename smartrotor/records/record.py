@@ -274,11 +274,13 @@ class Record:
                  for k in keys}
         for k, inf in infos.items():
             if inf.kind == "empty" or len(self.channels[k]) == 0:
-                raise RecordError(f"{self.source}: channel {k!r} is empty (no samples)")
+                raise RecordError(f"{self.source}: channel {k!r} is empty (no samples)",
+                                  code="empty_channel")
             if not (math.isfinite(inf.rate_hz) and inf.rate_hz > 0):
                 why = f": {inf.rate_conflict}" if inf.rate_conflict else ""
                 raise RecordError(f"{self.source}: channel {k!r} states no sample rate "
-                                  f"(TDMS wf_increment, LVM Delta_X or a time column){why}")
+                                  f"(TDMS wf_increment, LVM Delta_X or a time column){why}",
+                                  code="no_sample_rate")
         channels = {k: _declared(self.channels[k], infos[k].n_samples) for k in keys}
         rates = {k: infos[k].rate_hz for k in keys}
         top = max(rates.values()) if rates else math.nan
@@ -301,7 +303,8 @@ class Record:
                 if abs(infos[k].t0_s - t_top) > 0.5 / top:
                     raise RecordError(
                         f"{self.source}: cannot resample channel {k!r}: it starts at "
-                        f"{infos[k].t0_s:.6g} s, the other channels at {t_top:.6g} s")
+                        f"{infos[k].t0_s:.6g} s, the other channels at {t_top:.6g} s",
+                        code="unsynchronised_channels")
                 channels[k] = _resample(channels[k], ratio)
                 infos[k] = replace(infos[k], rate_hz=top, n_samples=len(channels[k]),
                                    time_source=f"{infos[k].time_source}, resampled from "
@@ -340,7 +343,7 @@ def _same_start(source: str, infos: Mapping[str, ChannelInfo], rate: float) -> N
         raise RecordError(
             f"{source}: the mapped channels start at different times ({listing}; "
             f"{last - first:.6g} s apart, more than half a sample): they were not sampled "
-            "together (map channels of one acquisition)")
+            "together (map channels of one acquisition)", code="unsynchronised_channels")
 
 
 def _declared(values: np.ndarray, n_declared: int) -> np.ndarray:

@@ -226,3 +226,27 @@ def test_check_voltage_zero_on_the_run_sheet():
     assert flag.code == "voltage_mismatch" and flag.fatal
     assert check_voltage(0.01, 0.0, 1.0, "Drive", "drive") == []     # a quiet drive: 0 V is right
     assert check_voltage(134.35, None, 1.0, "Drive", "drive") == []   # nothing to check against
+
+
+def test_the_table_of_codes_is_the_same_in_the_module_the_readme_and_the_code():
+    """The documented codes (quality.py docstring, data/raw/README.md) are the codes raised.
+
+    Reference: the source itself -- every code literal given to ``Flag`` or ``RecordError``
+    in ``smartrotor/`` and every reader note code (``NOTE_WARNINGS``) is documented in both
+    tables, and every documented code is raised somewhere.
+    """
+    import re
+    from pathlib import Path
+
+    from smartrotor.records import quality
+
+    root = Path(__file__).resolve().parents[2]
+    module = set(re.findall(r"^([a-z_]+)\s+(?:yes|no)", quality.__doc__, re.M))
+    text = (root / "data/raw/README.md").read_text()
+    table = text.split("| code | fatal | rule |\n")[1].split("\n\n")[0]
+    readme = set(re.findall(r"^\| `([a-z_]+)` \|", table, re.M))
+    source = "\n".join(p.read_text() for p in (root / "smartrotor").rglob("*.py"))
+    raised = set(re.findall(r'Flag\("([a-z_]+)"|code="([a-z_]+)"', source))
+    raised = {a or b for a, b in raised} | set(quality.NOTE_WARNINGS)
+    assert module == readme
+    assert raised == module

@@ -208,6 +208,7 @@ def test_channels_of_two_acquisitions_are_not_taken_as_one(tmp_path):
     with pytest.raises(RecordError, match="start at different times") as exc:
         rec.select(["Hall", "Drive"])
     assert "tasks.tdms" in str(exc.value) and "0.25 s apart" in str(exc.value)
+    assert exc.value.code == "unsynchronised_channels"     # not "mixed_rates": one rate
     # no wf_start_time: the wf_start_offset of each channel, as npTDMS's time_track() gives
     path = _write(tmp_path / "offsets.tdms",
                   ChannelObject("g", "Hall", np.zeros(50),
