@@ -133,6 +133,22 @@ def _value(row: dict[str, Any]) -> str:
     return text + how
 
 
+def stale_outputs(layout: Layout, names: list[str]) -> list[Path]:
+    """Campaign output folders under ``processed`` whose campaign folder is gone.
+
+    A campaign renamed or removed in ``data/raw`` leaves its outputs of earlier runs; the
+    pipeline neither uses nor deletes them (they may be all that is left of a campaign moved
+    away by mistake), but the summary names them.  An output folder is one holding a
+    ``status.json``.
+    """
+    processed = Path(layout.processed)
+    if not processed.is_dir():
+        return []
+    known = set(names)
+    return sorted(p for p in processed.iterdir()
+                  if p.is_dir() and p.name not in known and layout.status(p.name).is_file())
+
+
 def run_summary(layout: Layout, names: list[str], log: str | None = None) -> tuple[str, bool]:
     """Return the end-of-run summary text, and whether anything failed.
 
@@ -171,6 +187,11 @@ def run_summary(layout: Layout, names: list[str], log: str | None = None) -> tup
                 lines.append(f"      {_SYMBOL.get(name, name)} = {_value(row)}")
             else:
                 lines.append(f"      identification: {_value(row)}")
+    stale = stale_outputs(layout, names)
+    if stale:
+        folders = ", ".join(f"{p}/" for p in stale)
+        lines.append(f"  outputs of campaigns no longer in {layout.raw}: {folders} (not in the "
+                     "report; delete them if the campaign was renamed or removed)")
     if Path(layout.index).is_file():
         lines.append(f"report: {layout.index}")
     else:           # the run stopped before the index was written: say so, never point at none

@@ -106,6 +106,11 @@ def test_summary_lists_failed_campaigns_records_and_identified_values(campaign, 
     assert f"report: {layout.index}" in run_summary(layout, ["camp", "no-yaml"])[0]
     status = json.loads(layout.status("no-yaml").read_text())
     assert status["status"] == "failed" and status["problems"]
+    assert "no longer in" not in run_summary(layout, ["camp", "no-yaml"])[0]
+    # a campaign renamed in data/raw: its earlier outputs are named, not used, not deleted
+    text = run_summary(layout, ["camp"])[0]
+    assert f"outputs of campaigns no longer in {raw}: {layout.out('no-yaml')}/" in text
+    assert "campaigns: 1 (1 ok, 0 failed)" in text and layout.status("no-yaml").is_file()
 
 
 @pytest.mark.parametrize("content", ["", "not: [valid", "- a\n- list\n",
