@@ -12,7 +12,7 @@ from smartrotor.fileio import write_csv  # noqa: E402
 from smartrotor.pipeline.identify import (  # noqa: E402
     COLUMNS,
     POINT_COLUMNS,
-    _failed,
+    failed_row,
     identify_campaign,
 )
 from smartrotor.pipeline.predictions import NUMERICAL_FAILURES  # noqa: E402
@@ -22,7 +22,7 @@ out = Path(sm.output.identified).parent
 try:
     rows = identify_campaign(sm.params.campaign_dir, sm.params.processed_dir, out_dir=out)
 except (SmartrotorError, *NUMERICAL_FAILURES) as exc:  # the campaign fails, not the run
-    rows = [_failed(sm.wildcards.campaign, "", "", exc)]
+    rows = [failed_row(sm.wildcards.campaign, "", "", exc)]
     write_csv(sm.output.identified, COLUMNS, rows)
     write_csv(sm.output.points, POINT_COLUMNS, [])
 log_line(sm, "; ".join(f"{r.get('parameter') or '-'} {r.get('status')} {r.get('value')} "

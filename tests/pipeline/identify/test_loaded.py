@@ -1,10 +1,7 @@
-"""Identification of ζ and μ (smartrotor.pipeline.identify).
+"""ζ and μ from loaded ring-downs (smartrotor.pipeline.identify.loaded).
 
-References: the Student-t and normal intervals of a mean computed by hand; for μ, flap
-amplitudes produced by the model itself at a known μ (the fit must return it and its interval
-hold it), an independent finite difference of two cold predictions for the slope; for the
-loaded ring-downs, the virtual rig's configuration (μ) and eigenvalue (ζ) through its exact
-stick-slip march; the end-to-end test runs a whole rig campaign through the measurement side.
+Reference: the virtual rig's configuration (μ) and eigenvalue (ζ) through its exact stick-slip
+march.
 """
 
 import csv
@@ -13,202 +10,23 @@ import math
 
 import numpy as np
 import pytest
-from scipy import stats
 
-from smartrotor import load_rotor, predict
+from smartrotor import load_rotor
 from smartrotor.errors import InputError
 from smartrotor.physics.condition import operating_point
 from smartrotor.physics.coupled import assemble
-from smartrotor.physics.model import ModelCache
 from smartrotor.pipeline import identify as ident
 from smartrotor.pipeline.identify import (
     COLUMNS,
     POINT_COLUMNS,
-    amplitude_and_slope,
     analyse_loaded_ringdown,
     gather_identified,
     identified_values,
-    identify_mu,
     identify_zeta,
     write_identified,
     write_identified_rotor,
 )
 
-
-def _rows(rotor, points, mu, scale=1.0, noise=0.0, seed=0, **common):
-    """Test-point rows whose flap amplitudes are the model's at ``mu`` (x scale, + noise)."""
-    rng = np.random.default_rng(seed)
-    rows = []
-    for i, kw in enumerate(points):
-        kw = {**common, **kw}
-        p = predict(rotor, mu=mu, cache=ModelCache(), **kw)
-        amp = p.flap_amplitude_deg * scale * (1 + noise * rng.standard_normal())
-        rows.append({"run_id": f"p{i}", "status": "ok", "rpm": kw["rpm"],
-                     "excitation_hz": kw["excitation_hz"], "voltage_rms": kw["voltage_rms"],
-                     "ac_bias": kw.get("ac_bias", 1), "bearing": str(kw.get("bearing", False)),
-                     "flap_amplitude_deg": amp})
-    return rows
-
-
-# --- ζ from bench ring-downs ----------------------------------------------------------------
-
-def test_zeta_interval_uses_the_repeats_only_when_they_scatter_more_than_the_estimator():
-    z = [0.19, 0.2, 0.21]
-    rows = [{"run_id": f"r{i}", "status": "ok", "rpm": 0, "zeta_moving_block": v,
-             "zeta_std_bootstrap": 0.001, "zeta_cross_check": v + 0.01} for i, v in enumerate(z)]
-    rows += [{"run_id": "bad", "status": "failed", "rpm": 0, "error": "clipped"},
-             {"run_id": "loaded", "status": "ok", "rpm": 600, "zeta_moving_block": 0.3}]
-    out, points = identify_zeta(rows, "c")
-    # spread 0.01 >> bootstrap 0.001: the repeats differ by more than their noise -> Student t
-    n, s = 3, np.std(z, ddof=1)
-    half = stats.t.ppf(0.975, 2) * math.hypot(s / math.sqrt(n), 0.001 / math.sqrt(100 * n))
-    assert out["value"] == pytest.approx(0.2) and out["n"] == 3 and out["status"] == "ok"
-    assert out["ci_low"] == pytest.approx(0.2 - half) and out["ci_high"] == pytest.approx(
-        0.2 + half)
-    assert "matrix-pencil cross-check mean 0.21" in out["details"]
-    assert [p["run_id"] for p in points] == ["r0", "r1", "r2", "bad"]     # loaded: elsewhere
-    assert points[3]["used"] is False and "clipped" in points[3]["exclusion"]
-    # bootstrap spread 0.02 > spread 0.01: the estimator's own, normal quantile
-    for r in rows[:3]:
-        r["zeta_std_bootstrap"] = 0.02
-    out, _ = identify_zeta(rows, "c")
-    half = stats.norm.ppf(0.975) * math.hypot(0.02 / math.sqrt(3), 0.02 / math.sqrt(300))
-    assert out["ci_high"] - out["value"] == pytest.approx(half)
-    none, _ = identify_zeta([{"run_id": "x", "status": "failed", "rpm": 0}], "c")
-    assert none["status"] == "no_data" and math.isnan(none["value"])
-
-
-def test_heavily_damped_bench_ringdowns_are_not_thrown_by_the_noise_crossings():
-    # reference: the rig's bench eigenvalue, Mach rotor at a modal zeta of 0.3 (263.9 Hz, 20 kHz,
-    # 0.5 % noise): the decay is above ten times the noise for barely one period, and with the
-    # zero crossings of the whole window (noise included) these seeds gave 314-331 Hz and
-    # zeta 0.24-0.26.  One record's zeta scatters by 0.005 (30 records): 6 % is 3.5 sigma
-    from smartrotor.rig.signals import ringdown_signals
-    from smartrotor.signal.damping import ringdown
-
-    r = load_rotor("mach").with_values(**{"damping.actuator_modal_damping": 0.3})
-    fs = 20000.0
-    t = np.arange(int(0.1 * fs)) / fs
-    rd = ringdown_signals(r, t, voltage_rms=30, t_cut=0.03, rpm=0.0, environment="vacuum")
-    corrected = []
-    for seed in (100, 105, 111):
-        rng = np.random.default_rng(seed)
-        flap = np.radians(rd.flap_deg
-                          + 0.005 * np.ptp(rd.flap_deg) * rng.standard_normal(t.size))
-        drive = rd.drive_s1_V + 0.01 * rng.standard_normal(t.size)
-        res = ringdown(flap, fs, drive=drive, n_bootstrap=0)
-        assert res.frequency_hz == pytest.approx(rd.frequency_hz, rel=0.01)
-        assert res.zeta == pytest.approx(rd.zeta, rel=0.06)
-        b = ident._bootstrap((flap, drive, fs), 20, seed)
-        assert b.std < 0.01                    # one estimate's spread: 0.005 over 30 records
-        corrected.append(b.zeta - b.bias)
-    assert np.mean(corrected) == pytest.approx(rd.zeta, rel=0.03)
-
-
-# --- μ from forced responses ----------------------------------------------------------------
-
-def test_mu_is_recovered_from_model_amplitudes(froude):
-    truth = 0.08                       # not the configured 0.10: the search must move
-    rows = _rows(froude, [dict(rpm=900, excitation_hz=15), dict(rpm=900, excitation_hz=30),
-                          dict(rpm=600, excitation_hz=15)], truth, scale=1.001, voltage_rms=95)
-    rows.append({"run_id": "zero", "status": "ok", "rpm": 0, "excitation_hz": 15,
-                 "voltage_rms": 95, "flap_amplitude_deg": 9.6})
-    (out,) = identify_mu(froude, rows, "hover_stand", "c")
-    assert out["parameter"] == "mu_no_bearing" and out["method"] == "forced_response_profile"
-    assert out["n"] == 3 and "zero: 0 rpm" in out["details"]       # no friction at 0 rpm
-    # amplitudes 0.1 % high bias mu by about -1 % (d ln A / d ln mu ~ -0.1)
-    assert out["value"] == pytest.approx(truth, rel=0.015)
-    assert out["status"] == "ok" and out["identifiable"] is True
-    assert out["ci_low"] <= truth <= out["ci_high"]
-
-
-def test_amplitude_and_slope_against_two_cold_predictions(froude):
-    # reference: central difference of two independent predictions (own caches, own meshes)
-    kw = dict(rpm=900, excitation_hz=15, voltage_rms=95)
-    cond, _ = operating_point(froude, **kw)
-    model = assemble(froude, cond)
-    amp, slope, sol = amplitude_and_slope(model, 0.06)
-    h = 0.01
-    up = predict(froude, mu=0.06 * (1 + h), cache=ModelCache(), **kw).flap_amplitude_deg
-    down = predict(froude, mu=0.06 * (1 - h), cache=ModelCache(), **kw).flap_amplitude_deg
-    mid = predict(froude, mu=0.06, cache=ModelCache(), **kw).flap_amplitude_deg
-    assert math.degrees(amp) == pytest.approx(mid, rel=1e-6)
-    assert math.degrees(slope) == pytest.approx((up - down) / (2 * h * 0.06), rel=0.03)
-    assert sol.mesh.n_elements == predict(froude, mu=0.06, cache=ModelCache(),
-                                          **kw).time_elements
-
-
-def test_profile_interval_holds_the_truth_and_opens_when_data_say_little(froude, mach):
-    # Mach in vacuum with the bearing: 2000 rpm points carry mu (d ln A/d ln mu ~ -0.13)
-    pts = [dict(rpm=rpm, excitation_hz=hz) for rpm in (1500, 2000) for hz in (10, 20, 33.3)]
-    rows = _rows(mach, pts, 0.05, noise=0.003, seed=4, voltage_rms=95, ac_bias=3,
-                 environment="vacuum", bearing=True)
-    (out,) = identify_mu(mach, rows, "vacuum_chamber", "c")
-    assert out["parameter"] == "mu_bearing" and out["n"] >= 4
-    assert out["ci_low"] < 0.05 < out["ci_high"]
-    assert out["value"] == pytest.approx(0.05, rel=0.05)
-    # weakly sensitive points (|d ln A/d ln mu| just above the 0.02 threshold) with 3 % noise:
-    # the profile stays below its critical value down to the end of the search range
-    rows = _rows(froude, [dict(rpm=900, excitation_hz=hz) for hz in (15, 20, 25)], 0.05,
-                 noise=0.03, seed=1, voltage_rms=95)
-    (out,) = identify_mu(froude, rows, "hover_stand", "c")
-    assert out["status"] == "not_identifiable" and out["identifiable"] is False
-    assert "does not close" in out["reason"]
-
-
-def test_insensitive_only_campaign_is_not_identifiable(mach):
-    # 500 rpm in vacuum: the centrifugal load is a sixteenth of 2000 rpm's, d ln A/d ln mu ~ 0
-    rows = _rows(mach, [dict(rpm=500, excitation_hz=hz) for hz in (10, 20, 30)], 0.05,
-                 voltage_rms=95, ac_bias=3, environment="vacuum", bearing=True)
-    (out,) = identify_mu(mach, rows, "vacuum_chamber", "c")
-    assert out["status"] == "not_identifiable" and out["identifiable"] is False
-    assert math.isnan(out["value"]) and out["n"] == 0
-    assert "insensitive" in out["reason"] and "p0: insensitive" in out["details"]
-
-
-def test_campaign_with_points_at_rest_only_is_not_identifiable(mach):
-    # 0 rpm only: measured amplitudes, but no centrifugal load on the hinge, so no friction and
-    # d ln A/d ln mu = 0 exactly: the data say nothing on mu (not "no data")
-    rows = [{"run_id": f"z{i}", "status": "ok", "rpm": 0, "excitation_hz": hz, "voltage_rms": 95,
-             "ac_bias": 3, "bearing": "true", "flap_amplitude_deg": 3.0}
-            for i, hz in enumerate((10, 20))]
-    rows.append({"run_id": "bad", "status": "failed", "rpm": 1000, "excitation_hz": 10,
-                 "voltage_rms": 95, "ac_bias": 3, "bearing": "true", "error": "clipped"})
-    (out,) = identify_mu(mach, rows, "vacuum_chamber", "c")
-    assert out["status"] == "not_identifiable" and out["identifiable"] is False
-    assert math.isnan(out["value"]) and out["n"] == 0
-    assert "insensitive" in out["reason"] and "0 rpm" in out["reason"]
-    assert "z0: 0 rpm" in out["details"] and "bad: record failed" in out["details"]
-
-
-def test_unusable_points_never_enter_the_fit(froude):
-    rows = _rows(froude, [dict(rpm=900, excitation_hz=15), dict(rpm=900, excitation_hz=30)],
-                 0.05, voltage_rms=95)
-    rows[0]["usable_for_identification"] = "false"
-    rows[0]["exclusion_reason"] = "Hall channel clipped"
-    rows[1]["status"] = "failed"
-    rows[1]["error"] = "too_few_revolutions"
-    (out,) = identify_mu(froude, rows, "hover_stand", "c")
-    assert out["status"] == "no_data" and out["n"] == 0 and math.isnan(out["value"])
-    assert "p0: flagged unusable for identification: Hall channel clipped" in out["details"] \
-        or "flagged unusable" in out["reason"]
-    groups = ident.group_points(froude, rows, "hover_stand")
-    (points,) = groups.values()
-    assert "Hall channel clipped" in points[0].exclusion
-    assert "too_few_revolutions" in points[1].exclusion
-
-
-def test_fit_at_the_end_of_the_search_range_says_so(froude):
-    # amplitudes 5 % above the frictionless model: no friction coefficient can give them
-    rows = _rows(froude, [dict(rpm=900, excitation_hz=15), dict(rpm=900, excitation_hz=45)],
-                 0.0, scale=1.05, voltage_rms=95)
-    (out,) = identify_mu(froude, rows, "hover_stand", "c")
-    assert out["status"] == "at_bound" and out["identifiable"] is False
-    assert out["value"] == pytest.approx(ident.MU_RANGE[0])
-    assert "end of the search range" in out["reason"]
-
-
-# --- ζ and μ from loaded ring-downs ---------------------------------------------------------
 
 @pytest.mark.parametrize("rotor, rpm, env, bearing, fs", [
     ("froude", 450, "hover", None, 5000.0),
