@@ -173,7 +173,7 @@ def test_coulomb_decay_is_the_time_marched_friction_oscillator():
 def test_envelope_dead_band_is_exact_at_heavy_damping():
     # reference: the turning points of the time-marched oscillator; the averaged
     # F_c/k = πb/(2ω_n) is 1.4 % off at ζ = 0.2, (b/s) tanh(sπ/2ω_d) is exact
-    from smartrotor.signal.damping import _dead_band
+    from smartrotor.signal.damping.coulomb import _dead_band
 
     zeta, fc = 0.2, 0.02
     t, x = friction_oscillator(zeta, fc, duration=0.5)
