@@ -221,3 +221,57 @@ def test_decimal_separator_line_lvm_read_drops_is_refused(tmp_path):
     with pytest.raises(RecordError, match="lvm-read did not take it") as exc:
         read_record(path)
     assert "padded.lvm" in str(exc.value)
+
+
+def _edit_channel_line(text, tag, values, segment=0):
+    """``text`` with the channel-header line ``tag`` of ``segment`` replaced by ``values``."""
+    lines = text.split("\r\n")
+    # the file header has its own Date/Time (one field); a channel header's line is padded
+    hits = [i for i, line in enumerate(lines)
+            if line.startswith(tag + "\t") and line.count("\t") > 2]
+    i = hits[segment]
+    width = lines[i].count("\t")
+    cells = "\t".join(values)
+    lines[i] = f"{tag}\t{cells}" + "\t" * (width - len(values))
+    return "\r\n".join(lines)
+
+
+def test_channels_whose_start_times_differ_are_not_taken_as_simultaneous(tmp_path):
+    """LVM spec: with Time_Pref Relative a channel's X0 counts from its own Date and Time
+    fields.  A drive from a DAQ task started 50 ms after the Hall sensor's was read as
+    simultaneous (a load phase 270 deg off at 15 Hz, found by fuzzing); it is refused as the
+    TDMS reader refuses different wf_start_time."""
+    text = labview_lvm(CHANNELS, DX)
+    path = tmp_path / "tasks.lvm"
+    times = ["10:00:00.0000000000000000000", "10:00:00.0500000000000000000"]
+    path.write_text(_edit_channel_line(text, "Time", times))
+    rec = read_record(path)
+    assert rec.info["Drive"].start_time == "2024-03-01T10:00:00.050000000"
+    with pytest.raises(RecordError, match="start at different times") as exc:
+        rec.select(["Hall", "Drive"])
+    assert "tasks.lvm" in str(exc.value) and "0.05 s apart" in str(exc.value)
+    # equal stamps with LabVIEW's 19 decimals: one acquisition
+    path.write_text(_edit_channel_line(text, "Time", [times[0]] * 2))
+    assert read_record(path).select(["Hall", "Drive"]).n_samples > 0
+
+
+def test_a_unit_that_changes_between_segments_is_refused(tmp_path):
+    """A later segment declaring V where the first said mV was read in mV (a thrust 1.8 -> 0.96
+    N, found by fuzzing): segments in other units are not joined."""
+    text = labview_lvm(CHANNELS, DX, units=["V", "mV"], segments=2)
+    path = tmp_path / "units.lvm"
+    path.write_text(_edit_channel_line(text, "Y_Unit_Label", ["V", "V"], segment=1))
+    with pytest.raises(RecordError, match="Y_Unit_Label changes between segments") as exc:
+        read_record(path)
+    assert "units.lvm" in str(exc.value) and "'Drive'" in str(exc.value)
+
+
+def test_an_x_axis_that_is_not_time_is_refused(tmp_path):
+    """LVM spec: X_Dimension names the X axis (Time, Frequency, ...); Delta_X of a spectrum is
+    no sampling interval (it was read as one)."""
+    text = labview_lvm(CHANNELS, DX)
+    path = tmp_path / "spectrum.lvm"
+    path.write_text(_edit_channel_line(text, "X_Dimension", ["Frequency", "Frequency"]))
+    with pytest.raises(RecordError, match="X_Dimension 'Frequency'") as exc:
+        read_record(path)
+    assert "spectrum.lvm" in str(exc.value)

@@ -166,9 +166,11 @@ def read_lvm(path: str | Path) -> Record:
     info: dict[str, ChannelInfo] = {}
     dx_first = math.nan
     short: list[str] = []  # channels with fewer samples than their Samples fields say
+    relative = _text(lvm.get("Time_Pref", "Relative")).lower() != "absolute"
     for k, name in enumerate(names):
         parts, x_parts, n_decl, dx0, x00, unit = [], [], 0, math.nan, math.nan, ""
         n_stated, n_rows = 0.0, 0  # the segments' Samples fields, and their data rows
+        start, trimmed = "", 0     # the channel's start (Date, Time); blanks cut off a segment
         for s, (seg, lay) in enumerate(zip(segments, layouts, strict=True)):
             c = lay[k]
             data = np.asarray(seg["data"], dtype=float)
@@ -177,24 +179,42 @@ def read_lvm(path: str | Path) -> Record:
             dx = _number(_field(list(seg.get("Delta_X", [])), head))
             x0 = _number(_field(list(seg.get("X0", [])), head))
             u = _text(_field(list(seg.get("Y_Unit_Label", [])), head))
+            dim = _text(_field(list(seg.get("X_Dimension", [])), head))
+            if dim and dim.lower() != "time":
+                raise RecordError(f"{path}: LVM channel {name!r} has X_Dimension {dim!r}: its "
+                                  "X axis is not time (a spectrum or another X-Y record), so "
+                                  "Delta_X is no sampling interval")
             n_stated += _number(_field(list(seg.get("Samples", [])), head))
             n_rows += int(data.shape[0]) if data.ndim == 2 else 0
             if s == 0:
                 dx0, x00, unit = dx, x0, u
+                if relative:   # X0 counts from the channel's own Date and Time fields
+                    start = _start_stamp(_field(list(seg.get("Date", [])), head),
+                                         _field(list(seg.get("Time", [])), head))
             else:
                 if not (math.isclose(dx, dx0, rel_tol=1e-9) or (math.isnan(dx)
                                                                 and math.isnan(dx0))):
                     raise RecordError(f"{path}: LVM channel {name!r}: Delta_X changes between "
                                       f"segments ({dx0:g} s, then {dx:g} s in segment {s + 1})")
+                if u != unit:
+                    raise RecordError(f"{path}: LVM channel {name!r}: Y_Unit_Label changes "
+                                      f"between segments ({unit!r}, then {u!r} in segment "
+                                      f"{s + 1}); segments in other units are not joined "
+                                      "(split the file)")
                 expect = x00 + n_decl * dx0
                 if math.isfinite(x0) and math.isfinite(expect) and abs(x0 - expect) > 0.5 * dx0:
+                    blanks = (f"; segment {s} ends with {trimmed} blank or NaN cells of that "
+                              "channel, which cannot be told from rows it does not have"
+                              if trimmed else "")
                     raise RecordError(
                         f"{path}: LVM segment {s + 1} does not follow segment {s} in time "
-                        f"(channel {name!r}: X0 {x0:g} s, expected {expect:g} s); segments "
-                        "with gaps are not joined (split the file)")
+                        f"(channel {name!r}: X0 {x0:g} s, expected {expect:g} s){blanks}; "
+                        "segments with gaps are not joined (split the file)")
+            trimmed = 0
             if len(segments) > 1:  # a segment's rows end at its last sample
                 fin = np.flatnonzero(np.isfinite(col))
-                col = col[: int(fin[-1] + 1) if fin.size else 0]
+                end = int(fin[-1] + 1) if fin.size else 0
+                trimmed, col = col.size - end, col[:end]
             parts.append(col)
             n_decl += col.size
             if c["x"] is not None and data.size:
@@ -222,13 +242,33 @@ def read_lvm(path: str | Path) -> Record:
             short.append(f"{name!r} {n_stated:g} declared, {n_rows} rows")
         channels[name] = values
         info[name] = ChannelInfo(key=name, name=name, unit=unit, rate_hz=rate, t0_s=t0,
-                                 n_samples=n_valid, time_source="Delta_X",
+                                 start_time=start, n_samples=n_valid, time_source="Delta_X",
                                  time_irregularity=irregular, rate_conflict=conflict,
                                  kind="signal" if n_valid else "empty")
     if short:
         notes.append(f"truncated_file: {path.name} holds fewer samples than its header's "
                      f"Samples fields declare (was it cut?): {', '.join(short)}")
     return Record.build(path, "lvm", channels, info, notes)
+
+
+def _start_stamp(date: Any, time: Any) -> str:
+    """ISO time of a channel's ``Date`` and ``Time`` header fields ("" if none or unreadable).
+
+    LabVIEW writes ``2024/03/01`` and ``10:15:02.0500000000000000000`` (any number of
+    decimals); with ``Time_Pref Relative`` a channel's ``X0`` counts from them, so channels of
+    one file whose stamps differ were not started together.
+    """
+    d, t = _text(date).replace("/", "-"), _text(time)
+    if not d or not t:
+        return ""
+    whole, _, frac = t.partition(".")
+    stamp = f"{d}T{whole}" + (f".{frac[:9]}" if frac else "")
+    try:
+        if np.isnat(np.datetime64(stamp, "ns")):
+            return ""
+    except (TypeError, ValueError):
+        return ""
+    return stamp
 
 
 def _file_header(text: str) -> str:
