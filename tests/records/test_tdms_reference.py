@@ -229,3 +229,24 @@ def test_time_channel_without_unit_is_taken_in_seconds_and_says_so(tmp_path):
     assert rec.rate("Hall") == pytest.approx(0.5)
     assert rec.info["Log/Hall"].time_unit_assumed
     assert "seconds assumed" in rec.info["Log/Hall"].time_source
+
+
+def test_a_stale_index_file_beside_the_record_is_not_read(tmp_path):
+    """npTDMS takes every segment's metadata from '<file>.tdms_index' when it exists; an index
+    left from an earlier file of the name gave a thrust 1000x too large, ok (found by fuzzing).
+    The record's own metadata are read: as npTDMS reads the file without the index."""
+    path = tmp_path / "run.tdms"
+    old = ChannelObject("g", "Bal1", np.arange(50.0), properties={"wf_increment": 1e-3,
+                                                                   "unit_string": "mV"})
+    with TdmsWriter(str(path), index_file=True) as writer:
+        writer.write_segment([old])
+    index = tmp_path / "run.tdms_index"
+    assert index.is_file()
+    new = ChannelObject("g", "Bal1", 1000.0 * np.arange(50.0),
+                        properties={"wf_increment": 5e-4, "unit_string": "uV"})
+    with TdmsWriter(str(path)) as writer:     # the record rewritten, its old index left
+        writer.write_segment([new])
+    assert TdmsFile.read(path)["g"]["Bal1"].properties["unit_string"] == "mV"   # npTDMS
+    rec = read_record(path)
+    assert rec.info["g/Bal1"].unit == "uV" and rec.rate("g/Bal1") == pytest.approx(2000.0)
+    np.testing.assert_array_equal(rec.channels["g/Bal1"], 1000.0 * np.arange(50.0))

@@ -16,7 +16,8 @@ Units: the channel's ``unit_string`` property, else DAQmx's ``NI_UnitDescription
 Refused or marked, rather than read wrongly: two channels with one ``group/channel`` key, a
 scaling type npTDMS does not apply (kind ``text``, :attr:`ChannelInfo.unsupported`), a
 ``wf_xunit_string`` other than ``s`` (no rate), a unitless time channel (seconds assumed, and
-said); a cut last segment is read as npTDMS reads it (note ``truncated_file``).
+said); a cut last segment is read as npTDMS reads it (note ``truncated_file``).  A
+``.tdms_index`` file beside the record is not read: the metadata come from the record itself.
 """
 
 from __future__ import annotations
@@ -141,7 +142,10 @@ def _open(path: Path, warned: _NptdmsWarnings) -> Any:
         raise RecordError(f"{path}: TDMS file cut short: {size} bytes, less than the "
                           f"{_LEAD_IN_SIZE}-byte lead-in of its first segment")
     try:
-        tdms = TdmsFile.read(path)
+        # from an open file, so that npTDMS does not take the metadata from a '.tdms_index'
+        # beside it: an index left from an earlier file of that name describes another file
+        with path.open("rb") as fh:
+            tdms = TdmsFile.read(fh)
     except Exception as exc:  # npTDMS raises several types for corrupt files
         raise RecordError(f"{path}: not a readable TDMS file ({type(exc).__name__}: "
                           f"{exc})") from exc
