@@ -15,7 +15,10 @@ deg, mbar, mil); it is what the keyword form of ``predict`` calls.
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass
+
+import numpy as np
 
 from smartrotor.config import Rotor
 from smartrotor.errors import InputError
@@ -35,6 +38,34 @@ MAX_EXCITATION_HZ = 1.0e4
 #: the largest ac-bias ratio N taken (the circuit of paper Fig. 22, used at 3:1): the drive
 #: along the poling direction grows with N, and N = 30 gave a flap amplitude of 83 deg as ok
 MAX_AC_BIAS = 10.0
+#: the lowest rotor speed of a turning rotor [rpm] (0 is a rotor at rest): the blade's
+#: aerodynamics divide by the section speed squared, and 1e-300 rpm reached them as a division by
+#: zero (1e-160 rpm: a singular matrix; below 1e-12 rpm the stability verdict was round-off)
+MIN_RPM = 1.0
+
+
+def _number(name: str, value: object, optional: bool = False) -> float | None:
+    """``value`` as a float, refusing what is not a real number (a string, a bool, None).
+
+    The keyword API takes numbers only: ``"95"`` would be a typo of the caller, ``True`` for
+    ``rpm`` a swapped argument.
+    """
+    if value is None and optional:
+        return None
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise InputError(f"{name} must be a number (got {value!r} of type "
+                         f"{type(value).__name__})")
+    return float(value)
+
+
+def _flag(name: str, value: object, optional: bool = False) -> bool | None:
+    """``value`` as a bool, refusing anything else (``"no"`` is a true string in Python)."""
+    if value is None and optional:
+        return None
+    if not isinstance(value, (bool, np.bool_)):
+        raise InputError(f"{name} must be True or False (got {value!r} of type "
+                         f"{type(value).__name__})")
+    return bool(value)
 
 __all__ = ["COUPLINGS", "ENVIRONMENTS", "FLAP_LOADS", "Condition", "Overrides", "operating_point"]
 
@@ -78,6 +109,10 @@ class Condition:
     flap_loads: str = "full"
 
     def __post_init__(self) -> None:
+        for name in ("omega", "excitation_hz", "voltage_rms", "ac_bias", "collective"):
+            object.__setattr__(self, name, _number(name, getattr(self, name)))
+        object.__setattr__(self, "pressure", _number("pressure", self.pressure, optional=True))
+        object.__setattr__(self, "bearing", _flag("bearing", self.bearing, optional=True))
         checks = [
             (math.isfinite(self.omega) and self.omega >= 0,
              f"rotor speed must be >= 0 (got {self.omega!r} rad/s)"),
@@ -91,8 +126,13 @@ class Condition:
              f"ac_bias must be in [1, {MAX_AC_BIAS:g}] (1 = pure sine; got {self.ac_bias!r})"),
             (math.isfinite(self.collective) and abs(self.collective) <= math.radians(30),
              f"collective must be within +-30 deg (got {math.degrees(self.collective):.4g} deg)"),
+            (self.omega == 0 or self.omega >= rpm_to_rad_s(MIN_RPM),
+             f"rotor speed must be 0 or at least {MIN_RPM:g} rpm (got {self.omega!r} rad/s)"),
             (self.environment in ENVIRONMENTS,
              f"environment must be one of {', '.join(ENVIRONMENTS)} (got {self.environment!r})"),
+            (self.pressure is None or self.environment == "vacuum",
+             "a pressure is taken only in the vacuum chamber (environment 'vacuum'); hover is "
+             f"sea-level standard air (got {self.pressure!r} Pa in {self.environment!r})"),
             (self.coupling in COUPLINGS,
              f"coupling must be one of {', '.join(COUPLINGS)} (got {self.coupling!r})"),
             (self.flap_loads in FLAP_LOADS,
@@ -134,6 +174,9 @@ class Overrides:
     mass_balanced: bool = False
 
     def __post_init__(self) -> None:
+        for name in ("mu", "zeta", "linkage_arm"):
+            object.__setattr__(self, name, _number(name, getattr(self, name), optional=True))
+        object.__setattr__(self, "mass_balanced", _flag("mass_balanced", self.mass_balanced))
         if self.zeta is not None and not (math.isfinite(self.zeta) and 0 <= self.zeta < 1):
             raise InputError(f"zeta must lie in [0, 1) (got {self.zeta!r})")
         if self.linkage_arm is not None and not (math.isfinite(self.linkage_arm)
@@ -213,8 +256,19 @@ def operating_point(rotor: Rotor, rpm: float, excitation_hz: float | None = None
     InputError
         Naming the value that is out of range or missing.
     """
-    if not (isinstance(rpm, (int, float)) and math.isfinite(rpm) and rpm >= 0):
+    rpm = _number("rpm", rpm)
+    excitation_hz = _number("excitation_hz", excitation_hz, optional=True)
+    harmonic = _number("harmonic", harmonic, optional=True)
+    voltage_rms = _number("voltage_rms", voltage_rms, optional=True)
+    ac_bias = _number("ac_bias", ac_bias)
+    collective_deg = _number("collective_deg", collective_deg)
+    pressure_mbar = _number("pressure_mbar", pressure_mbar, optional=True)
+    linkage_mil = _number("linkage_mil", linkage_mil, optional=True)
+    if not (math.isfinite(rpm) and rpm >= 0):
         raise InputError(f"rpm must be >= 0 (got {rpm!r})")
+    if 0 < rpm < MIN_RPM:
+        raise InputError(f"rpm must be 0 (a rotor at rest) or at least {MIN_RPM:g} (got "
+                         f"{rpm!r})")
     tip_mach = rpm_to_rad_s(rpm) * rotor.rotor.radius / SEA_LEVEL_SPEED_OF_SOUND
     if tip_mach >= MAX_TIP_MACH:
         raise InputError(f"rpm {rpm:g} gives a hover tip Mach number of {tip_mach:.3g} on the "

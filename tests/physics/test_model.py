@@ -371,3 +371,16 @@ def test_lift_deficiency_models_are_not_shared_between_drive_frequencies(froude,
     assert model.blade_lift_point[0] == pytest.approx(2 * math.pi * 45.0)
     with pytest.raises(InputError, match="drive frequency"):
         model.with_drive(point(rotor, 900, harmonic=4, voltage_rms=95, collective_deg=6))
+
+
+def test_a_coarse_mesh_warning_is_not_said_of_the_accepted_solution(mach):
+    """The stability warning of the first (8-element) mesh escaped although the refined
+    solution is stable (found by fuzzing; time marching agrees with the refined one, 3.479 deg).
+    Only the accepted mesh's warnings are said; its verdict and the warning agree."""
+    import warnings
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        p = predict(mach, rpm=3000, excitation_hz=10, voltage_rms=95, ac_bias=3)
+    assert p.periodic_orbit_stable is True and p.converged is True
+    assert not [w for w in caught if "unstable" in str(w.message)]

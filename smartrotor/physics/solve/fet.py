@@ -1243,25 +1243,33 @@ def solve_periodic(system: PeriodicSystem, n_elements: int = 8, order: int = 5,
         raise TypeError(f"unexpected arguments {sorted(kwargs)}")
     system = _active_system(system)
 
-    def level(ne: int, coarse: _Level | None) -> _Level:
+    def level(ne: int, coarse: _Level | None) -> tuple[_Level, list]:
+        """Solve on ``ne`` elements; return the level and its warnings (said if it is accepted)."""
         mesh = TimeMesh(system.period, ne, order, n_gauss)
-        return _solve_level(system, mesh, eps_relative, workspace, coarse)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", RuntimeWarning)
+            out = _solve_level(system, mesh, eps_relative, workspace, coarse)
+        return out, caught
 
-    sol = level(n_elements, None)
+    def accept(caught: list) -> None:
+        for w in caught:   # the accepted mesh's warnings, not those of the coarser ones
+            warnings.warn(w.message, w.category, stacklevel=3)
+
+    sol, said = level(n_elements, None)
     # scale of the rubbing coordinates without friction: a flap that sticks converges to ~0
     scale = sol.frictionless_amplitude()
     ne = n_elements
     a1 = sol.rubbing_harmonic()
     while ne * 2 <= max_elements:
         ne *= 2
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", RuntimeWarning)
-            finer = level(ne, sol if sol.converged else None)
+        finer, said = level(ne, sol if sol.converged else None)
         a0, a1 = a1, finer.rubbing_harmonic()
         change = float(np.max(np.abs(a1 - a0) / np.maximum(np.abs(a1), 1e-3 * scale + 1e-300)))
         sol = finer
         if change < refine_tol and finer.converged:
+            accept(said)
             return sol.solution()
+    accept(said)
     warnings.warn(f"FET time mesh not converged at {ne} elements", RuntimeWarning, stacklevel=2)
     return dataclasses.replace(sol.solution(), converged=False)
 
