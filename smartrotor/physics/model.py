@@ -48,6 +48,10 @@ class Prediction:
     (``periodic_orbit_stable`` False); either way the response would not be observed.
     ``flap_phase_deg`` is NaN (JSON null, a blank CSV cell) when hinge friction holds the flap
     for the whole cycle: its amplitude is then round-off (~1e-16 deg) and has no phase.
+    ``within_model_range`` is False, with the reason in ``model_range_note``, where the answer
+    lies beyond what the model's assumptions carry: a flap beyond :data:`MAX_FLAP_DEG` (the
+    linkage kinematics and the flap aerodynamics are small-angle) or blade sections beyond
+    :data:`MAX_SECTION_LIFT_COEFFICIENT` (the blade aerodynamics are linear: no stall).
     """
 
     flap_amplitude_deg: float
@@ -68,6 +72,8 @@ class Prediction:
     converged: bool
     stable: bool
     periodic_orbit_stable: bool
+    within_model_range: bool
+    model_range_note: str
     max_growth_rate_1_per_s: float
     least_stable_mode_hz: float
     solver: str
@@ -80,6 +86,48 @@ class Prediction:
     def to_dict(self) -> dict[str, Any]:
         """Plain mapping (JSON-ready)."""
         return asdict(self)
+
+
+#: the largest flap deflection (half peak-to-peak) within the model's range [deg]: the linkage
+#: turns the bender tip's stroke into flap rotation as delta = d tan(theta) (taken linear: 10 %
+#: off at 30 deg) and the flap's aerodynamics are those of small deflections; beyond it a
+#: prediction (92 deg at a Froude resonance, found by fuzzing) says the drive is too strong for
+#: the model, not where the flap would go (a real linkage and flap have stops).  Assumed.
+MAX_FLAP_DEG = 30.0
+#: the largest steady section lift coefficient within the blade model's range: its lift is
+#: linear in the angle of attack (no stall).  NACA 0012 at model-rotor Reynolds numbers
+#: (2-5e5) reaches c_l,max of about 1.0 (Sheldahl & Klimas 1981, SAND80-2114, Re = 3.6e5);
+#: 30 deg collective gave c_l of 2-3 as ok (found by fuzzing).  Assumed.
+MAX_SECTION_LIFT_COEFFICIENT = 1.0
+
+
+def model_range_note(model: CoupledModel, trim: HoverTrim | None,
+                     flap_half_pp_deg: float) -> str:
+    """Why a prediction lies beyond the model's range ("" if it does not).
+
+    Parameters
+    ----------
+    model : CoupledModel
+    trim : HoverTrim or None
+        The steady hover trim (None at rest or in still air).
+    flap_half_pp_deg : float
+        Predicted flap half peak-to-peak [deg].
+    """
+    notes = []
+    if flap_half_pp_deg > MAX_FLAP_DEG:
+        notes.append(f"flap +-{flap_half_pp_deg:.3g} deg beyond the +-{MAX_FLAP_DEG:g} deg of "
+                     "the model's small-angle linkage and flap aerodynamics")
+    if trim is not None and trim.radii.size:
+        rot, cond = model.rotor, model.condition
+        dynamic = 0.5 * model.atmosphere.density * (cond.omega * trim.radii) ** 2 * rot.rotor.chord
+        cl = np.abs(trim.lift) / np.maximum(dynamic, 1e-300)
+        worst = int(np.argmax(cl))
+        if cl[worst] > MAX_SECTION_LIFT_COEFFICIENT:
+            notes.append(f"steady section lift coefficient {cl[worst]:.3g} at "
+                         f"{trim.radii[worst] / rot.rotor.radius:.2f}R beyond "
+                         f"{MAX_SECTION_LIFT_COEFFICIENT:g}: the blade would stall (the model's "
+                         "blade lift is linear)")
+    return "; ".join(notes)
 
 
 def _phase_deg(c: complex, ref: complex) -> float:
@@ -266,11 +314,16 @@ def _prediction(model: CoupledModel, sol, solver: str) -> Prediction:
                       RuntimeWarning, stacklevel=3)
     orbit_stable = bool(getattr(sol, "orbit_stable", True))
     mesh = getattr(sol, "mesh", None)
+    half_pp = math.degrees(0.5 * (delta_t.max() - delta_t.min()))
+    note = model_range_note(model, trim, half_pp)
+    if note:
+        warnings.warn(f"the prediction lies beyond the model's range: {note}", RuntimeWarning,
+                      stacklevel=3)
     return Prediction(
         flap_amplitude_deg=math.degrees(abs(delta1)),
         flap_phase_deg=math.nan if getattr(sol, "stuck", False) else _phase_deg(delta1,
                                                                                 drive_ref),
-        flap_half_peak_to_peak_deg=math.degrees(0.5 * (delta_t.max() - delta_t.min())),
+        flap_half_peak_to_peak_deg=half_pp,
         steady_thrust_per_blade_N=float(thrust),
         root_vertical_shear_amplitude_N=float(abs(loads[0])),
         root_vertical_shear_phase_deg=_phase_deg(loads[0], drive_ref),
@@ -286,6 +339,8 @@ def _prediction(model: CoupledModel, sol, solver: str) -> Prediction:
         converged=converged,
         stable=bool(growth <= 0 and orbit_stable),
         periodic_orbit_stable=orbit_stable,
+        within_model_range=not note,
+        model_range_note=note,
         max_growth_rate_1_per_s=growth,
         least_stable_mode_hz=mode_hz,
         solver=solver,

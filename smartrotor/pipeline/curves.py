@@ -152,6 +152,8 @@ def _evaluate(rotor: Rotor, kw: Mapping[str, Any], cache: ModelCache) -> dict[st
         rec["error"] = "solution did not converge"
     elif not p.stable:
         rec["error"] = "coupled system unstable at this condition"
+    elif not p.within_model_range:
+        rec["error"] = f"beyond the model's range: {p.model_range_note}"
     return rec
 
 

@@ -49,12 +49,13 @@ COLUMNS = [
     "root_vertical_shear_amplitude_N", "root_vertical_shear_phase_deg", "thrust_amplitude_N",
     "root_flap_moment_amplitude_Nm", "root_torque_amplitude_Nm",
     "tip_twist_amplitude_deg", "steady_thrust_per_blade_N",
-    "converged", "stable", "time_elements",
+    "converged", "stable", "within_model_range", "time_elements",
     "mu", "zeta", "friction_moment_Nm", "solver",
     "flap_amplitude_identified_deg", "flap_phase_identified_deg",
     "flap_half_peak_to_peak_identified_deg", "thrust_amplitude_identified_N",
     "root_vertical_shear_amplitude_identified_N", "root_flap_moment_amplitude_identified_Nm",
-    "converged_identified", "stable_identified", "mu_identified", "zeta_identified",
+    "converged_identified", "stable_identified", "within_model_range_identified",
+    "mu_identified", "zeta_identified",
     "friction_moment_identified_Nm", "identified_source", "error_identified",
     "rotor", "rotor_file", "rotor_sha256", "software_version", "error",
 ]
@@ -68,6 +69,7 @@ IDENTIFIED_OUTPUTS = {
     "root_flap_moment_amplitude_Nm": "root_flap_moment_amplitude_identified_Nm",
     "converged": "converged_identified",
     "stable": "stable_identified",
+    "within_model_range": "within_model_range_identified",
     "friction_moment_Nm": "friction_moment_identified_Nm",
 }
 
@@ -75,7 +77,8 @@ _OUTPUTS = [
     "flap_amplitude_deg", "flap_phase_deg", "flap_half_peak_to_peak_deg",
     "root_vertical_shear_amplitude_N", "root_vertical_shear_phase_deg", "thrust_amplitude_N",
     "root_flap_moment_amplitude_Nm", "root_torque_amplitude_Nm", "tip_twist_amplitude_deg",
-    "steady_thrust_per_blade_N", "converged", "stable", "time_elements", "friction_moment_Nm",
+    "steady_thrust_per_blade_N", "converged", "stable", "within_model_range", "time_elements",
+    "friction_moment_Nm",
     "solver",
 ]
 
@@ -86,6 +89,8 @@ def _model_error(p: Any) -> str:
     if not p.stable:
         return ("coupled system unstable at this condition (flutter or unstable periodic "
                 "solution); the periodic response would not be observed")
+    if not p.within_model_range:
+        return f"beyond the model's range: {p.model_range_note}"
     return ""
 
 

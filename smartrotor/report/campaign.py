@@ -71,7 +71,8 @@ def correlation_rows(test_points: Sequence[Mapping[str, Any]],
                "flap_pred": csv_number(p, "flap_amplitude_deg"),
                "phase_pred": csv_number(p, "flap_phase_deg"),
                "thrust_pred": csv_number(p, "thrust_amplitude_N"),
-               "model_ok": p.get("converged") == "true" and p.get("stable") == "true",
+               "model_ok": p.get("converged") == "true" and p.get("stable") == "true"
+               and p.get("within_model_range", "true") != "false",
                "model_error": p.get("error") or ("no prediction" if not p else ""),
                "error": t.get("error") or ""}
         for key in ("flap", "thrust"):

@@ -384,3 +384,39 @@ def test_a_coarse_mesh_warning_is_not_said_of_the_accepted_solution(mach):
         p = predict(mach, rpm=3000, excitation_hz=10, voltage_rms=95, ac_bias=3)
     assert p.periodic_orbit_stable is True and p.converged is True
     assert not [w for w in caught if "unstable" in str(w.message)]
+
+
+def test_answers_beyond_the_models_range_are_said_not_passed(froude, mach):
+    """Found by fuzzing: a Froude resonance gave a flap of +-92 deg and a 30 deg collective a
+    section lift coefficient of 2.3 (linear, no stall), both converged and stable.  References:
+    the small-angle linkage delta = d tan(theta) (10 % off at 30 deg) and c_l,max = 1.0 of
+    NACA 0012 at Re = 3.6e5 (Sheldahl & Klimas 1981); the section c_l is recomputed here from
+    the trim's lift, q = rho (Omega r)^2 c / 2."""
+    import warnings
+
+    from smartrotor.physics.model import MAX_FLAP_DEG, MAX_SECTION_LIFT_COEFFICIENT
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        p = predict(froude, rpm=900, excitation_hz=88, voltage_rms=95, ac_bias=3)
+    assert p.flap_half_peak_to_peak_deg > MAX_FLAP_DEG and p.within_model_range is False
+    assert "small-angle" in p.model_range_note
+    assert any("beyond the model's range" in str(w.message) for w in caught)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        stalled = predict(mach, rpm=2000, harmonic=4, voltage_rms=95, ac_bias=3,
+                          collective_deg=30)
+        ok = predict(mach, rpm=2000, harmonic=4, voltage_rms=95, ac_bias=3, collective_deg=6)
+    assert stalled.within_model_range is False and "stall" in stalled.model_range_note
+    assert ok.within_model_range is True and ok.model_range_note == ""
+    # the section c_l by hand from the 6-deg trim: below the limit, and 2.3 at 30 deg
+    from smartrotor.physics.condition import operating_point
+    from smartrotor.physics.coupled import assemble
+    from smartrotor.physics.model import hover_trim_and_rows
+
+    for coll, low in ((6, True), (30, False)):
+        cond, _ = operating_point(mach, 2000, harmonic=4, collective_deg=coll)
+        model = assemble(mach, cond)
+        trim, _ = hover_trim_and_rows(model)
+        cl = trim.lift / (0.5 * 1.225 * (cond.omega * trim.radii) ** 2 * mach.rotor.chord)
+        assert bool(cl.max() < MAX_SECTION_LIFT_COEFFICIENT) is low
