@@ -442,7 +442,8 @@ def process_run(
         data = {k: c.data for k, c in calibrated.items()}
         if "flap" in data:
             flags += qc.check_flap_angle(data["flap"], labels.get("flap", "flap"))
-            _fatal(record, flags)
+        flags += qc.check_loads(data, labels)
+        _fatal(record, flags)
         min_revs = int(cfg.data.get("min_revolutions", qc.DEFAULT_MIN_REVOLUTIONS))
         try:
             if test == "response":

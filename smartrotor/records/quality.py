@@ -44,6 +44,8 @@ calibration_not_monotonic   yes    a calibration polynomial (or zero gain) is no
                                    monotonic over the ADC range (``adc_range``, else the samples)
 implausible_flap_angle      yes    the calibrated flap angle beyond ±90° (a calibration off by a
                                    factor, or in the wrong unit)
+implausible_load            yes    a calibrated thrust beyond 1e6 N or a flap moment or torque
+                                   beyond 1e6 N m (a calibration or unit off by a factor)
 too_few_revolutions         yes    fewer whole revolutions than ``min_revolutions`` (default 5)
 pulse_missing               yes    rpm > 0 but no 1/rev pulse train found
 pulse_irregular             yes*   1/rev periods deviate > 5 % (warning) or > 25 % (fatal)
@@ -94,6 +96,10 @@ OUT_OF_RANGE_MARGIN = 0.01
 GLITCH_FACTOR = 50.0
 #: calibrated flap angles beyond this [rad] (90 deg) are no trailing-edge flap deflection
 MAX_FLAP_RAD = math.pi / 2
+#: calibrated rotating-balance loads beyond these are no rotor test stand's [N, N m]: 1e6 N is
+#: a hundred tonnes, over ten times the thrust of a full-scale heavy-lift rotor on a whirl tower
+#: (a header unit 'MV', megavolt for mV, gave a thrust of 2e9 N as ok)
+MAX_LOAD = {"thrust": 1.0e6, "flap_moment": 1.0e6, "torque": 1.0e6}
 #: a sample of larger magnitude is no sensor reading in any unit (a corrupt file; squaring it
 #: overflowed the analysis before)
 ABSURD = 1e30
@@ -278,6 +284,29 @@ def check_flap_angle(flap_rad: np.ndarray, channel: str) -> list[Flag]:
                      f" deg in channel {channel!r}: beyond ±{math.degrees(MAX_FLAP_RAD):g} deg "
                      "no flap deflects (check the calibration and its unit)", True)]
     return []
+
+
+def check_loads(loads: Mapping[str, np.ndarray], labels: Mapping[str, str]) -> list[Flag]:
+    """Flag calibrated balance loads no rotor stand carries (beyond :data:`MAX_LOAD`; fatal).
+
+    ``loads``: canonical channel -> calibrated samples [N or N m]; ``labels``: canonical ->
+    the file's channel name.
+    """
+    flags = []
+    for canonical, limit in MAX_LOAD.items():
+        if canonical not in loads:
+            continue
+        v = np.asarray(loads[canonical], dtype=float)
+        v = v[np.isfinite(v)]
+        peak = float(np.max(np.abs(v))) if v.size else 0.0
+        if peak > limit:
+            unit = "N" if canonical == "thrust" else "N m"
+            channel = labels.get(canonical, canonical)
+            flags.append(Flag("implausible_load", channel,
+                              f"calibrated {canonical} reaches {peak:.4g} {unit} in channel "
+                              f"{channel!r}: beyond {limit:g} {unit} no rotor stand loads its "
+                              "balance (check the calibration and the unit)", True))
+    return flags
 
 
 def check_sample_rate(rate: float, expected_hz: float | None, source: str) -> list[Flag]:

@@ -169,6 +169,16 @@ def test_calibration_off_by_a_factor_gives_no_flap_angle_of_millions(campaign, t
     _failed(_run(campaign, tmp_path, "r2000-10hz"), "implausible_flap_angle", "Hall")
 
 
+def test_balance_loads_no_rotor_stand_carries_are_refused(campaign, tmp_path):
+    # fuzzing round 3: a header unit 'MV' (megavolt, read literally) for 'mV' gave a thrust of
+    # 2e9 N as ok; the reference is the bound itself (1e6 N, over ten times a full-scale
+    # heavy-lift rotor's thrust), crossed here by a factor 1e9
+    assert _run(campaign, tmp_path, "r2000-10hz")["status"] == "ok"
+    _edit(campaign / "records" / "c.csv", "Bal1 [mV],Bal2 [mV],Bal3 [mV]",
+          "Bal1 [MV],Bal2 [MV],Bal3 [MV]")
+    _failed(_run(campaign, tmp_path, "r2000-10hz"), "implausible_load", "thrust", "c.csv")
+
+
 def test_adc_range_key_naming_no_channel_is_said(campaign):
     from smartrotor.records.campaign import load_campaign
 
@@ -186,13 +196,15 @@ def test_decimal_comma_file_with_a_dot_in_a_number_is_refused(tmp_path):
                                               for i in range(50)]
     rows[10] = "0,009;2,5;1.380"
     path.write_text("\n".join(rows) + "\n")
+    rec = read_record(path)      # Hall is samples; Bal1 is refused when it is used
+    assert rec.info["Bal1"].kind == "text"
     try:
-        read_record(path)
+        rec.select(["Hall", "Bal1"])
     except RecordError as exc:
         text = str(exc)
     else:
         raise AssertionError("read a '.' in a decimal-comma file")
-    assert "german.csv line 11" in text and "Bal1" in text and "'1.380'" in text
+    assert "german.csv" in text and "line 11" in text and "Bal1" in text and "'1.380'" in text
     path.write_text("\n".join(r for i, r in enumerate(rows) if i != 10) + "\n")
     assert read_record(path).channels                      # without it the file reads
 

@@ -109,3 +109,52 @@ def test_absolute_time_column_keeps_its_irregular_steps(tmp_path):
     ok = _write(tmp_path / "abs_ok.csv", ["time [s],Hall [V]"],
                 [f"{a:.6f},{v:.5f}" for a, v in zip(1.7e9 + T, HALL, strict=True)])
     assert read_record(ok).time_irregularity < 0.01
+
+
+def test_a_text_column_is_listed_and_refused_only_when_used(tmp_path):
+    """An Excel '#N/A' (or an event-marker column of text) in a column no campaign maps failed
+    the whole record (found by fuzzing); the column is listed, and refused naming its line
+    when it is used."""
+    rows = [f"{t:.6f},{v:.5f},{'#N/A' if i == 7 else '21.5'}"
+            for i, (t, v) in enumerate(zip(T, HALL, strict=True))]
+    path = _write(tmp_path / "na.csv", ["time [s],Hall [V],Temp [degC]"], rows)
+    rec = read_record(path)
+    np.testing.assert_array_equal(rec.select(["Hall"]).channel("Hall"), HALL)
+    assert rec.info["Temp"].kind == "text" and "Temp" not in rec.channels
+    with pytest.raises(RecordError, match=r"line 9: column 'Temp': non-numeric value '#N/A'"):
+        rec.select(["Hall", "Temp"])
+
+
+def test_empty_columns_at_the_end_are_dropped(tmp_path):
+    """Excel writes 'a,b,,' for columns once used: 'column name(s) [''] repeated' was said."""
+    rows = [f"{t:.6f},{v:.5f},," for t, v in zip(T, HALL, strict=True)]
+    path = _write(tmp_path / "excel.csv", ["time [s],Hall [V],,"], rows)
+    rec = read_record(path)
+    assert list(rec.channels) == ["Hall"]
+    np.testing.assert_array_equal(rec.channel("Hall"), HALL)
+
+
+def test_excel_sep_line_names_the_delimiter(tmp_path):
+    """Excel's 'sep=;' first line (its own convention for the delimiter)."""
+    rows = [f"{t:.6f};{v:.5f}".replace(".", ",") for t, v in zip(T, HALL, strict=True)]
+    path = _write(tmp_path / "sep.csv", ["sep=;", "time [s];Hall [V]"], rows)
+    np.testing.assert_array_equal(read_record(path).channel("Hall"), HALL)
+
+
+def test_time_unit_words_in_any_case(tmp_path):
+    """'Time [Sec]' was 'unknown unit Sec' while 'Time_Sec' was read; 'mS' stays millisiemens."""
+    rows = [f"{t:.6f},{v:.5f}" for t, v in zip(T, HALL, strict=True)]
+    path = _write(tmp_path / "sec.csv", ["Time [Sec],Hall [V]"], rows)
+    assert read_record(path).sample_rate_hz == pytest.approx(RATE, rel=1e-5)   # printed to 1 us
+    path = _write(tmp_path / "ms.csv", ["Time [mS],Hall [V]"], rows)
+    with pytest.raises(RecordError, match="mS"):
+        read_record(path)
+
+
+def test_spreadsheet_serial_days_without_a_unit_are_refused(tmp_path):
+    """Excel serial dates (days since 1900) in a unitless 'Time' column were read as seconds:
+    86400 times the rate, refused only by the rpm check as '8.64e6 % off'."""
+    rows = [f"{45000.5 + t / 86400:.12f},{v:.5f}" for t, v in zip(T, HALL, strict=True)]
+    path = _write(tmp_path / "days.csv", ["Time,Hall [V]"], rows)
+    with pytest.raises(RecordError, match="spreadsheet serial dates"):
+        read_record(path)

@@ -9,12 +9,15 @@ Accepted variants (``data/raw/README.md``):
   in brackets (``time [ms]``, ``t (s)``) or as a suffix (``time_s``, ``time_ms``, ``t_us``).
   Without a unit (``Time``) seconds are assumed and the channel says so (``time_unit_assumed``;
   the pipeline then checks the rate against the run sheet or campaign).
-- **Delimiter** ``,``, ``;``, Tab or ``|``, detected from the header and the first rows;
+- **Delimiter** ``,``, ``;``, Tab or ``|``, named by an Excel ``sep=;`` first line or
+  detected from the header and the first rows;
   fields may be quoted (``"Load, axial [N]"``); **decimal comma** (``0,5;1,25``) detected when
   the delimiter is not a comma (a quoted ``"1,250"`` beside the delimiter ``,`` is refused: a
   decimal comma or a thousands separator?).
 - **Text**: UTF-8 (with or without byte-order mark), UTF-16 with its byte-order mark, else
   Windows-1252; a binary file (NUL bytes) is refused.
+- Unnamed empty columns at the end (``a,b,,``) are dropped; a column with a non-numeric cell
+  (``#N/A``, a column of text) is listed but holds no samples, and is refused only if mapped.
 - A file that does not end with an end of line was cut: the last row is dropped and the record
   says so (note ``truncated_last_line``); a row with the wrong number of fields elsewhere is
   refused, naming its line.
@@ -23,7 +26,6 @@ Accepted variants (``data/raw/README.md``):
 from __future__ import annotations
 
 import csv as _csv
-import math
 import re
 from pathlib import Path
 
@@ -41,6 +43,7 @@ _TIME_NAMES = {"time", "t", "zeit"}
 _TIME_SUFFIX = re.compile(r"^(?P<name>time|t|zeit)[ _-](?P<unit>s|sec|secs|seconds|ms|msec|us|"
                           r"µs|μs|usec|ns|min)$", re.IGNORECASE)
 _DELIMITERS = ("\t", ";", ",", "|")
+_SEP_LINE = re.compile(r'^\s*"?sep=(?P<d>[\t;,|])"?[\t;,|]*\s*$', re.IGNORECASE)
 _DECIMAL_COMMA = re.compile(r"^\s*[-+]?\d*,\d+(?:[eE][-+]?\d+)?\s*$")
 _TIME_UNITS = {"sec": "s", "secs": "s", "seconds": "s", "msec": "ms", "usec": "us", "µs": "us",
                "μs": "us"}
@@ -63,7 +66,8 @@ def time_column(names: list[str], units: list[str]) -> tuple[int, str, bool] | N
     for i, (name, unit) in enumerate(zip(names, units, strict=True)):
         low = name.strip().lower()
         if low in _TIME_NAMES:
-            return (i, _TIME_UNITS.get(unit, unit), False) if unit else (i, "s", True)
+            # 'Sec', 'SECONDS': the word aliases in any case ('mS' stays siemens, refused)
+            return (i, _TIME_UNITS.get(unit.lower(), unit), False) if unit else (i, "s", True)
         m = _TIME_SUFFIX.match(name.strip())
         if m and not unit:
             u = m["unit"]
@@ -138,7 +142,12 @@ def read_csv(path: str | Path) -> Record:
         i, last = numbered.pop()
         notes.append(f"truncated_last_line: {path.name} does not end with an end of line (the "
                      f"file was cut); its last row (line {i}) {last[:40]!r} is dropped")
-    delimiter = detect_delimiter([ln for _, ln in numbered])
+    sep = _SEP_LINE.match(numbered[0][1])
+    if sep:     # Excel's 'sep=;' first line names the delimiter
+        numbered.pop(0)
+        if not numbered:
+            raise RecordError(f"{path}: empty CSV file (a 'sep=' line only)")
+    delimiter = sep["d"] if sep else detect_delimiter([ln for _, ln in numbered])
     header = _fields(numbered[0][1], delimiter)
     parsed = [split_header(c) for c in header]
     names = [n for n, _ in parsed]
@@ -149,6 +158,15 @@ def read_csv(path: str | Path) -> Record:
         if len(cells) == len(names) and all(_is_unit_cell(c) for c in cells):
             units = [c.strip("[]() ") for c in cells]
             rows = rows[1:]
+    table = [(i, _fields(ln, delimiter)) for i, ln in rows]
+    # unnamed columns at the end whose cells are all empty: 'a,b,,' from a spreadsheet
+    n = len(names)
+    while n > 1 and not names[n - 1] and not units[n - 1] and all(
+            len(cells) == len(names) and not cells[n - 1] for _, cells in table):
+        n -= 1
+    if n < len(names):
+        names, units, header = names[:n], units[:n], header[:n]
+        table = [(i, cells[:n]) for i, cells in table]
     found = time_column(names, units)
     if found is None:
         raise RecordError(f"{path}: no time column (a column named 'time', 't', 'time [ms]', "
@@ -157,7 +175,6 @@ def read_csv(path: str | Path) -> Record:
     if len(set(names)) != len(names):
         dupes = sorted({n for n in names if names.count(n) > 1})
         raise RecordError(f"{path}: column name(s) {dupes} repeated in the header")
-    table = [(i, _fields(ln, delimiter)) for i, ln in rows]
     for i, cells in table:
         if len(cells) != len(names):
             raise RecordError(f"{path} line {i}: {len(cells)} fields, the header has "
@@ -170,7 +187,9 @@ def read_csv(path: str | Path) -> Record:
                                      for c in cells)
     if comma:
         notes.append(f"decimal_comma: {path.name} uses a decimal comma")
-    data = _to_array(path, table, names, comma)
+    data, unreadable = _to_array(path, table, names, comma)
+    if tcol in unreadable:
+        raise RecordError(f"{path} {unreadable[tcol]}")
     try:
         t = np.asarray(convert(data[:, tcol], t_unit, "s"), dtype=float)
     except InputError as exc:
@@ -190,10 +209,19 @@ def read_csv(path: str | Path) -> Record:
                                 "s"))[0])
     slack = min(res, 0.5 * step)
     irregular = float(max(np.max(np.abs(steps - step)) - slack, 0.0) / step)
+    if assumed and step < 1e-6:
+        raise RecordError(f"{path}: time column {header[tcol]!r} has no unit; read as seconds it "
+                          f"steps by {step:.3g} s ({1.0 / step:.3g} Hz): if it holds days "
+                          "(spreadsheet serial dates) or another unit, name the unit in the "
+                          "header (e.g. 'time [ms]')")
     source = f"time column {header[tcol]!r}" + (" (seconds assumed)" if assumed else "")
     channels, info = {}, {}
     for i, name in enumerate(names):
         if i == tcol:
+            continue
+        if i in unreadable:     # listed, and refused only if a campaign maps it
+            info[name] = ChannelInfo(key=name, name=name, unit=units[i], kind="text",
+                                     n_samples=int(data.shape[0]), unsupported=unreadable[i])
             continue
         channels[name] = data[:, i]
         info[name] = ChannelInfo(key=name, name=name, unit=units[i], rate_hz=1.0 / step,
@@ -201,6 +229,8 @@ def read_csv(path: str | Path) -> Record:
                                  time_source=source, time_irregularity=irregular,
                                  time_unit_assumed=assumed,
                                  kind="signal" if np.any(np.isfinite(data[:, i])) else "empty")
+    if not channels and unreadable:
+        raise RecordError(f"{path} {next(iter(unreadable.values()))}")
     if not channels:
         raise RecordError(f"{path}: no channel besides the time column")
     return Record.build(path, "csv", channels, info, notes)
@@ -218,33 +248,40 @@ def _is_unit_cell(cell: str) -> bool:
 
 
 def _to_array(path: Path, table: list[tuple[int, list[str]]], names: list[str],
-              comma: bool) -> np.ndarray:
-    if comma:
-        # with a decimal comma, a '.' is a thousands separator ('1.380' = 1380) or a decimal
-        # point: 1.380 was read as 1.38 beside -883 read right (a thrust 3.7 times too low)
-        for i, row in table:
-            for name, c in zip(names, row, strict=False):
-                if "." in c and c.strip().lower() not in ("nan", "inf", "-inf", "+inf"):
-                    raise RecordError(
-                        f"{path} line {i}: column {name!r}: {c!r} has a '.' in a file with "
-                        "decimal commas (a thousands separator, or a decimal point?); write the "
-                        "numbers without thousands separators")
+              comma: bool) -> tuple[np.ndarray, dict[int, str]]:
+    """Return the samples, column by column, and why a column cannot be read (index -> why).
+
+    A column with a non-numeric cell (an Excel ``#N/A``, a marker column of text) is not
+    samples: it is listed with the line and value, and refused only if a campaign maps it.
+    """
     cells = [[(c.replace(",", ".") if comma else c) or "nan" for c in row] for _, row in table]
-    try:
-        return np.array(cells, dtype=float)
-    except ValueError:
-        for i, row in zip((i for i, _ in table), cells, strict=True):
-            for name, c in zip(names, row, strict=True):
+    lines = [i for i, _ in table]
+    data = np.full((len(cells), len(names)), np.nan)
+    unreadable: dict[int, str] = {}
+    for j, name in enumerate(names):
+        if comma:
+            # with a decimal comma, a '.' is a thousands separator ('1.380' = 1380) or a
+            # decimal point: 1.380 was read as 1.38 beside -883 read right (a thrust 3.7 times
+            # too low)
+            bad = next(((i, row[j]) for i, row in table if "." in row[j]
+                        and row[j].strip().lower() not in ("nan", "inf", "-inf", "+inf")), None)
+            if bad is not None:
+                unreadable[j] = (f"line {bad[0]}: column {name!r}: {bad[1]!r} has a '.' in a "
+                                 "file with decimal commas (a thousands separator, or a decimal "
+                                 "point?); write the numbers without thousands separators")
+                continue
+        column = [row[j] for row in cells]
+        try:
+            data[:, j] = np.array(column, dtype=float)
+        except ValueError:
+            for i, c in zip(lines, column, strict=True):
                 try:
-                    v = float(c)
-                except ValueError as exc:
+                    float(c)
+                except ValueError:
                     hint = (" (a comma in a number: decimal comma or thousands separator? Use "
                             "';' as the delimiter with a decimal comma)"
                             if _DECIMAL_COMMA.match(c) or re.fullmatch(r"[-+]?[\d,]+(\.\d+)?", c)
                             and "," in c else "")
-                    raise RecordError(f"{path} line {i}: column {name!r}: non-numeric value "
-                                      f"{c!r}{hint}") from exc
-                if math.isnan(v) and c.lower() != "nan":  # pragma: no cover - defensive
-                    raise RecordError(f"{path} line {i}: column {name!r}: bad value {c!r}") \
-                        from None
-        raise RecordError(f"{path}: non-numeric value") from None
+                    unreadable[j] = f"line {i}: column {name!r}: non-numeric value {c!r}{hint}"
+                    break
+    return data, unreadable
