@@ -250,3 +250,69 @@ def test_a_stale_index_file_beside_the_record_is_not_read(tmp_path):
     rec = read_record(path)
     assert rec.info["g/Bal1"].unit == "uV" and rec.rate("g/Bal1") == pytest.approx(2000.0)
     np.testing.assert_array_equal(rec.channels["g/Bal1"], 1000.0 * np.arange(50.0))
+
+
+def _waveform(values, start, increment=1e-3, offset=None):
+    props = {"wf_increment": increment, "wf_start_time": start}
+    if offset is not None:
+        props["wf_start_offset"] = offset
+    return ChannelObject("Rotor", "Hall", values, properties=props)
+
+
+T0 = np.datetime64("2024-03-01T10:00:00.000")
+
+
+def test_continuous_logging_restates_each_chunks_start_and_is_one_record(tmp_path):
+    """LabVIEW's TDMS Write of waveforms in a loop: every segment carries its chunk's own
+    wf_start_time (t0 + k n dt); npTDMS keeps the last. One record, starting at the first.
+    Reference: the chunk starts written here and the TDMS model (properties of later segments
+    overwrite earlier ones, which npTDMS shows)."""
+    path = tmp_path / "logged.tdms"
+    with TdmsWriter(str(path)) as writer:
+        for k in range(3):
+            writer.write_segment([_waveform(np.arange(100.0) + 100 * k,
+                                            T0 + np.timedelta64(100 * k, "ms"))])
+    assert TdmsFile.read(path)["Rotor"]["Hall"].properties["wf_start_time"] == \
+        T0 + np.timedelta64(200, "ms")
+    rec = read_record(path)
+    inf = rec.info["Rotor/Hall"]
+    assert inf.rate_conflict == "" and inf.start_time.startswith("2024-03-01T10:00:00.000")
+    np.testing.assert_array_equal(rec.channels["Rotor/Hall"], np.arange(300.0))
+    # the first segment's properties restated unchanged in every segment: one record too
+    path = _write(tmp_path / "restated.tdms", _waveform(np.arange(100.0), T0), segments=3)
+    assert read_record(path).info["Rotor/Hall"].rate_conflict == ""
+
+
+@pytest.mark.parametrize("later", [
+    dict(start=T0 + np.timedelta64(600, "s")),                    # ten minutes later
+    dict(start=T0 + np.timedelta64(100, "ms") + np.timedelta64(17, "ms")),  # 17 samples late
+    dict(start=T0, offset=5.0),                                   # a new wf_start_offset
+    dict(start=T0 + np.timedelta64(100, "ms"), increment=5e-4),   # another rate
+])
+def test_a_second_acquisition_appended_to_the_file_is_refused(tmp_path, later):
+    """TDMS Open "open or create" and a second write: npTDMS joins the segments as one record
+    (a flap amplitude 3 % off at 0 rpm, ok; found by fuzzing).  Reference: the starts and
+    increments written here; the continuation would be T0 + 100 ms at 1 ms."""
+    from smartrotor.records.quality import check_timing
+
+    path = tmp_path / "appended.tdms"
+    with TdmsWriter(str(path)) as writer:
+        writer.write_segment([_waveform(np.arange(100.0), T0, offset=0.0)])
+        writer.write_segment([_waveform(np.arange(100.0), later["start"],
+                                        later.get("increment", 1e-3), later.get("offset"))])
+    rec = read_record(path)
+    conflict = rec.info["Rotor/Hall"].rate_conflict
+    assert "segment 2" in conflict and "two acquisitions" in conflict
+    flags = check_timing(rec.info, None)
+    assert any(f.code == "time_irregular" and f.fatal and f.channel == "Rotor/Hall"
+               for f in flags)
+
+
+def test_a_scaling_chain_with_a_missing_property_names_it(tmp_path):
+    """npTDMS raises KeyError('NI_Scale[0]_Linear_Slope') for an incomplete scale: said so."""
+    path = _write(tmp_path / "scale.tdms", ChannelObject(
+        "Rotor", "Hall", np.arange(10, dtype=np.int16),
+        properties={"wf_increment": 1e-3, "NI_Number_Of_Scales": 1,
+                    "NI_Scale[0]_Scale_Type": "Linear", "NI_Scale[0]_Linear_Y_Intercept": 0.0}))
+    with pytest.raises(RecordError, match="lacks the property 'NI_Scale.0._Linear_Slope'"):
+        read_record(path)

@@ -18,6 +18,10 @@ scaling type npTDMS does not apply (kind ``text``, :attr:`ChannelInfo.unsupporte
 ``wf_xunit_string`` other than ``s`` (no rate), a unitless time channel (seconds assumed, and
 said); a cut last segment is read as npTDMS reads it (note ``truncated_file``).  A
 ``.tdms_index`` file beside the record is not read: the metadata come from the record itself.
+The waveform timing is checked segment by segment (:mod:`.tdms_segments`): a later segment
+that restarts a channel elsewhere, or changes its ``wf_increment``, is a second acquisition
+appended to the file, refused as a time-base conflict; a channel starts at its first
+declared ``wf_start_time``.
 """
 
 from __future__ import annotations
@@ -92,6 +96,7 @@ def read_tdms(path: str | Path) -> Record:
     with _NptdmsWarnings() as warned:
         tdms = _open(path, warned)
         channels, info, notes = _read_channels(path, tdms, warned)
+    info = _segment_timing(path, info)
     if not channels:
         unread = [f"{k!r} ({i.unsupported or 'text'})" for k, i in info.items()]
         what = f": {', '.join(unread)}" if unread else " (no channel at all)"
@@ -191,6 +196,13 @@ def _read_channels(path: Path, tdms: Any, warned: _NptdmsWarnings
             props = dict(ch.properties)
             try:
                 raw = ch[:]
+            except KeyError as exc:   # npTDMS looks up the scaling chain's properties
+                what = exc.args[0] if exc.args else ""
+                missing = (f"scale {what} of its NI scaling chain is not defined"
+                           if isinstance(what, int) else
+                           f"its NI scaling lacks the property {what!r}")
+                raise RecordError(f"{path}: channel {key!r}: data not readable: {missing} "
+                                  "(npTDMS cannot scale it)") from exc
             except Exception as exc:
                 raise RecordError(f"{path}: channel {key!r}: data not readable "
                                   f"({type(exc).__name__}: {exc})") from exc
@@ -258,6 +270,75 @@ def _read_channels(path: Path, tdms: Any, warned: _NptdmsWarnings
         _rates_from_time_channel(members, channels, info, relative)
     notes += _file_notes(path, warned.take())
     return channels, info, list(dict.fromkeys(notes))
+
+
+def _object_path(group: str, channel: str) -> str:
+    """Return the TDMS object path of a channel, ``/'group'/'channel'`` (quotes doubled)."""
+    return "/'{}'/'{}'".format(group.replace("'", "''"), channel.replace("'", "''"))
+
+
+def _segment_timing(path: Path, info: dict[str, ChannelInfo]) -> dict[str, ChannelInfo]:
+    """Check each channel's waveform timing segment by segment (npTDMS keeps the last values).
+
+    A later segment may declare ``wf_start_time`` / ``wf_start_offset`` again: the start of its
+    own samples (continuous logging), or the first segment's values restated -- both one
+    record.  Any other start, or another ``wf_increment``, is a second acquisition appended to
+    the file (LabVIEW's "open or create" and another write): its samples would be spliced to
+    the first's as one record, so the channel gets a time-base conflict naming the segment.
+    A channel's start is its first declaration (npTDMS gives its last).
+    """
+    from dataclasses import replace
+
+    from smartrotor.records.formats.tdms_segments import waveform_declarations
+
+    found = waveform_declarations(path)
+    if not found:
+        return info
+    out = dict(info)
+    for key, inf in info.items():
+        decls = found.get(_object_path(inf.group, inf.name), [])
+        if not decls or inf.kind not in ("signal", "empty"):
+            continue
+        first = decls[0].values
+        stamp0 = first.get("wf_start_time")
+        offset0 = _finite(first.get("wf_start_offset", 0.0) or 0.0)
+        increment = _finite(first.get("wf_increment"))
+        conflict = ""
+        for d in decls[1:]:
+            if d.samples_before == 0:
+                continue
+            if "wf_increment" in d.values:
+                inc = _finite(d.values["wf_increment"])
+                if math.isfinite(increment) and not math.isclose(inc, increment, rel_tol=1e-9):
+                    conflict = (f"wf_increment changes from {increment:g} s to {inc:g} s at "
+                                f"sample {d.samples_before} (segment {d.segment + 1}): two "
+                                "acquisitions in one file, not one record (split the file)")
+                    break
+                increment = inc
+            if not math.isfinite(increment) or not ({"wf_start_time", "wf_start_offset"}
+                                                    & set(d.values)):
+                continue
+            stamp = d.values.get("wf_start_time", stamp0)
+            offset = _finite(d.values.get("wf_start_offset", offset0) or 0.0)
+            if (stamp is None) != (stamp0 is None) or not math.isfinite(offset + offset0):
+                continue
+            shift = ((stamp - stamp0).total_seconds() if stamp is not None else 0.0) \
+                + offset - offset0
+            since = d.samples_before - decls[0].samples_before    # samples since the first
+            late = shift - since * increment
+            if abs(shift) > 0.5 * increment and abs(late) > 0.5 * increment:
+                conflict = (f"segment {d.segment + 1} restarts channel {inf.name!r} "
+                            f"{late:+.6g} s from where its {since} samples since its first "
+                            "start end (a new wf_start_time or wf_start_offset): two acquisitions "
+                            "appended to one file, not one record (split the file)")
+                break
+        start = inf.start_time
+        if stamp0 is not None:
+            start = _iso(stamp0.replace(tzinfo=None))
+        t0 = offset0 if "wf_start_offset" in first and math.isfinite(offset0) else inf.t0_s
+        out[key] = replace(inf, start_time=start, rate_conflict=inf.rate_conflict or conflict,
+                           t0_s=t0)
+    return out
 
 
 #: the NI_Scale[i]_Scale_Type values npTDMS applies (nptdms.scaling); it returns the raw,
