@@ -272,6 +272,13 @@ def _read_channels(path: Path, tdms: Any, warned: _NptdmsWarnings
     return channels, info, list(dict.fromkeys(notes))
 
 
+def _stamp(value: Any) -> Any:
+    """Return a ``wf_start_time`` that is a datetime, else None (a string is said elsewhere)."""
+    import datetime as _dt
+
+    return value if isinstance(value, _dt.datetime) else None
+
+
 def _object_path(group: str, channel: str) -> str:
     """Return the TDMS object path of a channel, ``/'group'/'channel'`` (quotes doubled)."""
     return "/'{}'/'{}'".format(group.replace("'", "''"), channel.replace("'", "''"))
@@ -300,7 +307,7 @@ def _segment_timing(path: Path, info: dict[str, ChannelInfo]) -> dict[str, Chann
         if not decls or inf.kind not in ("signal", "empty"):
             continue
         first = decls[0].values
-        stamp0 = first.get("wf_start_time")
+        stamp0 = _stamp(first.get("wf_start_time"))
         offset0 = _finite(first.get("wf_start_offset", 0.0) or 0.0)
         increment = _finite(first.get("wf_increment"))
         conflict = ""
@@ -318,7 +325,7 @@ def _segment_timing(path: Path, info: dict[str, ChannelInfo]) -> dict[str, Chann
             if not math.isfinite(increment) or not ({"wf_start_time", "wf_start_offset"}
                                                     & set(d.values)):
                 continue
-            stamp = d.values.get("wf_start_time", stamp0)
+            stamp = _stamp(d.values["wf_start_time"]) if "wf_start_time" in d.values else stamp0
             offset = _finite(d.values.get("wf_start_offset", offset0) or 0.0)
             if (stamp is None) != (stamp0 is None) or not math.isfinite(offset + offset0):
                 continue
