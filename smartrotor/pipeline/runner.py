@@ -6,7 +6,10 @@ project root (the folder with the ``Snakefile``):
 1. **Resume.**  A lock left by a run that died (SIGKILL, power loss) is removed when no live
    Snakemake process works in this folder; ``--rerun-incomplete`` reruns the jobs a killed
    run left unfinished (every output is written atomically, so no half-written file stands in
-   for a result).  The user never types a Snakemake flag.
+   for a result).  The user never types a Snakemake flag.  A run started while another works
+   in the folder stops at once (exit 2), touching nothing.  Without Snakemake's records of
+   earlier runs (``.snakemake`` deleted, outputs copied from elsewhere) every output is made
+   again: only those records tell a replaced raw file from an unchanged one.
 2. **A readable run.**  Snakemake's own output goes to ``data/processed/logs/run-<time>.log``;
    the console shows one line per stage with its progress (``records ingested 14/26``), then
    the summary of :func:`smartrotor.pipeline.summary.run_summary`.
@@ -70,6 +73,30 @@ def _live_snakemake_here(root: Path) -> bool:
                 and Path(cwd).resolve() == root.resolve():
             return True
     return False
+
+
+def run_in_progress(root: Path) -> bool:
+    """Tell whether another run holds this folder: a Snakemake lock and a live Snakemake in it.
+
+    A second run must not start then: it would delete the first run's temporary files (their
+    atomic writes fail) and Snakemake would refuse it with a lock error.
+    """
+    locks = root / ".snakemake" / "locks"
+    return locks.is_dir() and any(locks.iterdir()) and _live_snakemake_here(root)
+
+
+def has_run_records(root: Path, processed: Path) -> bool:
+    """Tell whether Snakemake knows how the outputs in ``processed`` were made.
+
+    Its records (``.snakemake/metadata``) hold the parameters of every job, among them the size
+    and time of each raw file (``workflow/rules/common.smk``); without them it can only compare
+    modification times, and a record replaced by an older file, or removed, would leave its old
+    outputs standing.  True when there are records, or no outputs to judge.
+    """
+    metadata = root / ".snakemake" / "metadata"
+    if metadata.is_dir() and any(metadata.iterdir()):
+        return True
+    return not (processed.is_dir() and any(processed.glob("*/status.json")))
 
 
 def release_stale_lock(root: Path) -> bool:
@@ -184,17 +211,26 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     config = yaml.safe_load((root / "config" / "config.yaml").read_text(encoding="utf8"))
     layout = Layout(config["raw_dir"], config["processed_dir"], config["reports_dir"])
+    if run_in_progress(root):
+        print(f"smartrotor run: another run is in progress in {root} (a Snakemake process works "
+              "in this folder); wait for it to finish, then run again", file=sys.stderr)
+        return 2
     logs = layout.processed / "logs"
     logs.mkdir(parents=True, exist_ok=True)
     stamp = _dt.datetime.now().strftime("%Y%m%d-%H%M%S")
-    log_path = logs / f"run-{stamp}.log"
-    for old in sorted(logs.glob("run-*.log"))[:-(KEEP_LOGS - 1)]:
+    log_path = logs / f"run-{stamp}-{os.getpid()}.log"
+    for old in sorted(logs.glob("run-*.log"), key=lambda f: f.stat().st_mtime)[:-(KEEP_LOGS - 1)]:
         old.unlink(missing_ok=True)
     if release_stale_lock(root):
         print("  resuming: removed the lock of an earlier run that did not finish")
     remove_stale_temporaries(layout.processed, layout.reports)
+    force = [] if has_run_records(root, layout.processed) else ["--forceall"]
+    if force:
+        print(f"  no record of earlier runs in {root / '.snakemake'}: every output is made again "
+              f"(the outputs in {layout.processed} cannot be checked against their inputs)")
     cmd = [_snakemake(), "--cores", str(args.cores), "--rerun-incomplete", "--keep-going",
-           "--rerun-triggers", "mtime", "params", "input", "code", *args.snakemake_args]
+           "--rerun-triggers", "mtime", "params", "input", "code", *force,
+           *args.snakemake_args]
     names = [e.name for e in campaign_table(layout.raw)]
     print(f"smartrotor: {len(names)} campaign folder(s) in {layout.raw}; log {log_path}")
     progress = Progress()
@@ -220,6 +256,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     if progress.nothing_to_do:
         print("  up to date: nothing to do")
     text, any_failed = run_summary(layout, names, str(log_path))
+    if code != 0:
+        print("smartrotor: the run stopped on an internal error (below): the outputs that the "
+              "failed jobs and those after them would have made are from an earlier run; do "
+              "not use them until `make run` ends without an error")
     print(text)
     if code != 0:
         rules = ", ".join(sorted(set(progress.errors))) or "snakemake"
