@@ -318,7 +318,10 @@ def write_campaign_page(processed: str | Path, html_path: str | Path,
     test_points = read_csv(folder / "test_points.csv")
     predictions = read_csv(folder / "predictions.csv")
     curve_rows = read_csv(folder / "model_curves.csv")
-    summaries = _summaries(folder)
+    ringdown_csv = read_csv(folder / "ringdowns.csv")
+    # only the records of the run sheet's rows: a row deleted since leaves its summary behind
+    current = {str(r.get("run_id")) for r in test_points + ringdown_csv}
+    summaries = {k: v for k, v in _summaries(folder).items() if k in current}
     rows = correlation_rows(test_points, predictions)
     for r in rows:
         r["flag_list"] = _flags(summaries.get(str(r["run_id"])), r["flags"])
@@ -339,7 +342,6 @@ def write_campaign_page(processed: str | Path, html_path: str | Path,
                        "has_curves": bool(plot.curves),
                        "quantities": [q[1] for q in plot.quantities]})
 
-    ringdown_csv = read_csv(folder / "ringdowns.csv")
     ringdowns = _ringdown_rows(ringdown_csv)
     for i, rd in enumerate(ringdowns):
         rd["flag_list"] = _flags(summaries.get(str(rd["run_id"])), rd["flags"])

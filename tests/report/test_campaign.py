@@ -146,3 +146,26 @@ def test_the_page_shows_what_each_point_gave_the_identification(built_report, tm
     html = page.read_text(encoding="utf8")
     assert "What each record gave the identification" in html and "(1 of 2 used)" in html
     assert "-0.432" in html and "insensitive: |d ln A/d ln mu| = 0.001 &lt; 0.02 &lt;b&gt;" in html
+
+
+def test_records_of_rows_no_longer_in_the_run_sheet_are_not_listed(tmp_path):
+    """A deleted run-sheet row leaves records/<run>.json behind; its record was still listed
+    with its SHA-256 and HDF5 link (found by fuzzing).  Reference: the run sheet's rows
+    (test_points.csv, ringdowns.csv)."""
+    import json
+
+    processed = tmp_path / "processed" / "demo"
+    (processed / "records").mkdir(parents=True)
+    _write(processed / "test_points.csv", [{
+        "run_id": "r0", "series": "s", "rpm": 300, "excitation_hz": 15, "voltage_rms": 95,
+        "collective_deg": 0, "flap_amplitude_deg": 8, "flap_phase_deg": -10,
+        "thrust_amplitude_N": 1, "status": "ok", "quality_flags": ""}])
+    for run_id, version in (("r0", "7.7.7"), ("gone", "9.9.9")):
+        (processed / "records" / f"{run_id}.json").write_text(json.dumps({
+            "run_id": run_id, "status": "ok", "raw_file": f"records/{run_id}-raw.csv",
+            "raw_sha256": "ab" * 32, "software_version": version, "quality_flags": []}))
+    page = tmp_path / "reports" / "demo.html"
+    write_campaign_page(processed, page, [])
+    text = page.read_text(encoding="utf8")
+    assert "r0-raw.csv" in text and "7.7.7" in text
+    assert "gone" not in text and "9.9.9" not in text

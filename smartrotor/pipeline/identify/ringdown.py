@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 import warnings
+import zlib
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -87,7 +88,7 @@ def identify_zeta(rows: Sequence[Mapping[str, Any]], campaign: str = "",
     """
     records = Path(records_dir) if records_dir is not None else None
     points, used = [], []
-    for i, row in enumerate(rows):
+    for row in rows:
         if ringdown_rpm(row) > 0:
             continue
         reason = ringdown_exclusion(row)
@@ -99,7 +100,7 @@ def identify_zeta(rows: Sequence[Mapping[str, Any]], campaign: str = "",
             rec = record_channels(records, str(row.get("run_id")))
             if rec is not None:
                 try:
-                    b = _bootstrap(rec, n_bootstrap, i)
+                    b = _bootstrap(rec, n_bootstrap)
                     z, bias, std, how = b.zeta, b.bias, b.std, "record"
                 except InputError as exc:
                     reason = f"bootstrap: {exc}"
@@ -165,10 +166,17 @@ def identify_zeta(rows: Sequence[Mapping[str, Any]], campaign: str = "",
     return out, points
 
 
-def _bootstrap(rec: tuple[np.ndarray, np.ndarray | None, float], n: int, seed: int):
+def _bootstrap(rec: tuple[np.ndarray, np.ndarray | None, float], n: int):
+    """Run the parametric bootstrap of one record, seeded by its own samples.
+
+    The seed is a checksum of the calibrated flap samples: the same record gives the same
+    replicas whatever its run_id, its row in the run sheet or the other rows (the row's index
+    was the seed, so reordering the run sheet moved ζ in its fourth digit).
+    """
     from smartrotor.signal.damping import zeta_bootstrap
 
     flap, drive, fs = rec
+    seed = zlib.crc32(np.ascontiguousarray(flap, dtype=float).tobytes())
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
         return zeta_bootstrap(flap, fs, drive, n=n, seed=seed)

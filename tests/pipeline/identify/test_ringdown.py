@@ -63,7 +63,37 @@ def test_heavily_damped_bench_ringdowns_are_not_thrown_by_the_noise_crossings():
         res = ringdown(flap, fs, drive=drive, n_bootstrap=0)
         assert res.frequency_hz == pytest.approx(rd.frequency_hz, rel=0.01)
         assert res.zeta == pytest.approx(rd.zeta, rel=0.06)
-        b = ringdown_mod._bootstrap((flap, drive, fs), 20, seed)
+        b = ringdown_mod._bootstrap((flap, drive, fs), 20)
         assert b.std < 0.01                    # one estimate's spread: 0.005 over 30 records
         corrected.append(b.zeta - b.bias)
     assert np.mean(corrected) == pytest.approx(rd.zeta, rel=0.03)
+
+
+def test_bench_zeta_does_not_depend_on_the_order_or_names_of_the_rows(tmp_path):
+    """The bootstrap was seeded by the row's index: reordering the run sheet, or a failed
+    ring-down row before it, moved ζ in its fourth digit (found by fuzzing).  Reference: the
+    same records, the same estimate."""
+    from smartrotor.records.store import write_record_h5
+    from smartrotor.rig.signals import ringdown_signals
+    from smartrotor.signal.damping import ringdown
+
+    r = load_rotor("mach")
+    fs = 10000.0
+    t = np.arange(int(0.2 * fs)) / fs
+    rd = ringdown_signals(r, t, voltage_rms=30, t_cut=0.03, rpm=0.0, environment="vacuum")
+    rows = []
+    for k in range(3):
+        rng = np.random.default_rng(k)
+        flap = np.radians(rd.flap_deg + 0.005 * np.ptp(rd.flap_deg) * rng.standard_normal(t.size))
+        drive = rd.drive_s1_V + 0.01 * rng.standard_normal(t.size)
+        write_record_h5(tmp_path / f"rd{k}.h5", {"flap": (flap, "rad"), "drive": (drive, "V")},
+                        {"sample_rate_hz": fs})
+        res = ringdown(flap, fs, drive=drive, n_bootstrap=0)
+        rows.append({"run_id": f"rd{k}", "status": "ok", "rpm": 0, "zeta_moving_block": res.zeta,
+                     "zeta_std_bootstrap": 0.001})
+    out, _ = identify_zeta(rows, "c", records_dir=tmp_path, n_bootstrap=20)
+    failed = {"run_id": "bad", "status": "failed", "rpm": 0, "error": "drive is never cut"}
+    again, _ = identify_zeta([failed, *rows[::-1]], "c", records_dir=tmp_path, n_bootstrap=20)
+    assert out["n"] == 3 and out["status"] == "ok"
+    assert (again["value"], again["ci_low"], again["ci_high"]) == \
+        (out["value"], out["ci_low"], out["ci_high"])
