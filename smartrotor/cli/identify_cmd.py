@@ -49,19 +49,43 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
     return p
 
 
-def _newer_inputs(campaign: Path, table: Path) -> str | None:
-    """Return the first of the campaign's inputs (control files, records) newer than ``table``."""
+def _stale(campaign: Path, processed: Path) -> str | None:
+    """Why the processed tables do not describe the campaign as it is now (None if they do).
+
+    The control files must be older than ``test_points.csv``; the run sheet's rows must be the
+    tables' rows; every record must exist and hold the bytes its summary
+    (``records/<run_id>.json``) was made from (SHA-256: a record replaced by an older file, or
+    removed, is found too).
+    """
+    import json
+
+    from smartrotor.fileio import read_csv, sha256_of
     from smartrotor.records.campaign import CAMPAIGN_FILE, RUNSHEET_FILE, list_runs
 
-    made = table.stat().st_mtime
-    files = [campaign / CAMPAIGN_FILE, campaign / RUNSHEET_FILE]
-    files += [campaign / str(r.get("file") or "") for r in list_runs(campaign).values()]
-    for f in files:
+    made = (processed / "test_points.csv").stat().st_mtime
+    for f in (campaign / CAMPAIGN_FILE, campaign / RUNSHEET_FILE):
+        if f.is_file() and f.stat().st_mtime > made:
+            return f"{f} is newer than the tables"
+    runs = list_runs(campaign)
+    tables = {str(r.get("run_id")) for name in ("test_points.csv", "ringdowns.csv")
+              if (processed / name).is_file() for r in read_csv(processed / name)}
+    if set(runs) != tables:
+        extra, missing = sorted(tables - set(runs)), sorted(set(runs) - tables)
+        return ("the tables' rows are not the run sheet's ("
+                + "; ".join(x for x in (extra and f"not in the run sheet: {', '.join(extra)}",
+                                        missing and f"not in the tables: {', '.join(missing)}")
+                            if x) + ")")
+    for run_id, row in runs.items():
+        record = campaign / str(row.get("file") or "")
+        summary = processed / "records" / f"{run_id}.json"
+        if not record.is_file():
+            return f"the record of {run_id} ({record}) is not there"
         try:
-            if f.is_file() and f.stat().st_mtime > made:
-                return str(f)
-        except OSError:
-            continue
+            made_from = json.loads(summary.read_text(encoding="utf8")).get("raw_sha256")
+        except (OSError, ValueError):
+            return f"{summary} is missing or unreadable"
+        if made_from and made_from != sha256_of(record):
+            return f"{record} is not the file the tables were made from (another SHA-256)"
     return None
 
 
@@ -114,9 +138,9 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         _ingest(folder, processed)
         ingested = True
     else:
-        stale = _newer_inputs(folder, processed / "test_points.csv")
+        stale = _stale(folder, processed)
         if stale:
-            raise ConfigError(f"{processed}: the processed tables are older than {stale}; run "
+            raise ConfigError(f"{processed}: the processed tables are stale: {stale}; run "
                               "`make run` first, or give --processed an empty folder")
     if args.write_rotor and Path(args.write_rotor).is_dir():
         raise ConfigError(f"--write-rotor {args.write_rotor}: is a folder; give a file name")

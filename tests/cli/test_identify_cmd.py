@@ -76,4 +76,21 @@ def test_identify_keeps_off_the_pipelines_tables_and_refuses_stale_ones(campaign
     os.utime(sheet, (later, later))
     assert main(["identify", str(campaign)]) == 2
     err = capsys.readouterr().err
-    assert "older than" in err and "runsheet.csv" in err and "\n" not in err.strip()
+    assert "stale" in err and "runsheet.csv" in err and "newer" in err
+    assert "\n" not in err.strip()
+    os.utime(sheet, (time.time() - 3600, time.time() - 3600))
+    assert main(["identify", str(campaign)]) == 0
+    capsys.readouterr()
+    # fuzzing round 3: a record removed, or replaced by another file with an older time, was
+    # not seen (only newer files were looked for, and missing ones skipped)
+    record = campaign / "records" / "b.lvm"
+    saved = record.read_bytes()
+    record.unlink()
+    assert main(["identify", str(campaign)]) == 2
+    assert "b.lvm" in capsys.readouterr().err
+    record.write_bytes(saved.replace(b"\t0.", b"\t1.", 1))
+    os.utime(record, (time.time() - 7200, time.time() - 7200))
+    assert main(["identify", str(campaign)]) == 2
+    assert "another SHA-256" in capsys.readouterr().err
+    record.write_bytes(saved)
+    assert main(["identify", str(campaign)]) == 0
