@@ -10,6 +10,7 @@ ADC range (±10 V), and the run-sheet values the records were written for.
 import csv
 
 import numpy as np
+import pytest
 from record_cases import channels as _channels
 from record_cases import edit as _edit
 from record_cases import failed
@@ -196,15 +197,22 @@ def test_decimal_comma_file_with_a_dot_in_a_number_is_refused(tmp_path):
                                               for i in range(50)]
     rows[10] = "0,009;2,5;1.380"
     path.write_text("\n".join(rows) + "\n")
-    rec = read_record(path)      # Hall is samples; Bal1 is refused when it is used
-    assert rec.info["Bal1"].kind == "text"
     try:
-        rec.select(["Hall", "Bal1"])
+        read_record(path)
     except RecordError as exc:
         text = str(exc)
     else:
         raise AssertionError("read a '.' in a decimal-comma file")
-    assert "german.csv" in text and "line 11" in text and "Bal1" in text and "'1.380'" in text
+    assert "german.csv line 11" in text and "Bal1" in text and "'1.380'" in text
+    # fuzzing round 4: a '.' number in one column is evidence for every column: '1,380' rpm
+    # beside '12.5' was read as 1.38 while only the thrust column was refused
+    path.write_text("time [ms];rpm;thrust\n0;1,380;12.5\n1;1,381;12.6\n2;1,379;12.4\n")
+    with pytest.raises(RecordError, match="line 2: column 'thrust'"):
+        read_record(path)
+    # a '.' in a text cell is no number: the file reads, the text column is listed
+    path.write_text("time [ms];Hall [V];note\n0;2,5;fw v1.2\n1;2,6;fw v1.2\n2;2,4;x\n")
+    rec = read_record(path)
+    assert rec.info["note"].kind == "text" and rec.channels["Hall"][1] == 2.6
     path.write_text("\n".join(r for i, r in enumerate(rows) if i != 10) + "\n")
     assert read_record(path).channels                      # without it the file reads
 

@@ -316,3 +316,62 @@ def test_a_scaling_chain_with_a_missing_property_names_it(tmp_path):
                     "NI_Scale[0]_Scale_Type": "Linear", "NI_Scale[0]_Linear_Y_Intercept": 0.0}))
     with pytest.raises(RecordError, match="lacks the property 'NI_Scale.0._Linear_Slope'"):
         read_record(path)
+
+
+def test_segment_timing_edge_cases_found_by_review(tmp_path):
+    """Reference: the TDMS model (a later segment's properties overwrite earlier ones; what
+    npTDMS shows as each channel's last properties) and the starts written here.
+
+    - a segment of properties only, then data restarting one channel 0.5 s later: that channel
+      starts at +0.5 s (npTDMS too) and the pair is not one acquisition;
+    - a channel whose first wf_start_time comes after 100 of its samples starts 100 samples
+      before it;
+    - continuous logging at 2.5 MHz whose chunk starts are stored to the microsecond is one
+      record (a tolerance of half a sample alone refused it);
+    - a root property in Windows-1252 does not switch the appended-acquisition check off.
+    """
+    dt = 1e-3
+
+    def hall(data, **props):
+        return ChannelObject("g", "a", data, properties=props)
+
+    path = tmp_path / "props_first.tdms"
+    with TdmsWriter(str(path)) as writer:
+        writer.write_segment([hall([], wf_start_time=T0, wf_increment=dt),
+                              ChannelObject("g", "b", [], properties={
+                                  "wf_start_time": T0, "wf_increment": dt})])
+        writer.write_segment([hall(np.arange(100.0),
+                                   wf_start_time=T0 + np.timedelta64(500, "ms")),
+                              ChannelObject("g", "b", np.arange(100.0))])
+    rec = read_record(path)
+    assert rec.info["g/a"].start_time.startswith("2024-03-01T10:00:00.5")
+    with pytest.raises(RecordError, match="start at different times"):
+        rec.select(["g/a", "g/b"])
+
+    path = tmp_path / "late_stamp.tdms"
+    with TdmsWriter(str(path)) as writer:
+        writer.write_segment([hall(np.arange(100.0), wf_increment=dt)])
+        writer.write_segment([hall(np.arange(100.0),
+                                   wf_start_time=T0 + np.timedelta64(100, "ms"))])
+    assert read_record(path).info["g/a"].start_time.startswith("2024-03-01T10:00:00.000")
+
+    path = tmp_path / "fast.tdms"
+    inc, n = 4e-7, 1001
+    with TdmsWriter(str(path)) as writer:
+        for k in range(3):
+            start = T0 + np.timedelta64(round(k * n * inc * 1e6), "us")     # to the us
+            writer.write_segment([hall(np.arange(n, dtype=float), wf_increment=inc,
+                                       wf_start_time=start)])
+    assert read_record(path).info["g/a"].rate_conflict == ""
+
+    from nptdms import RootObject
+
+    path = tmp_path / "latin1.tdms"
+    with TdmsWriter(str(path)) as writer:
+        writer.write_segment([RootObject({"unit": "°C"}), hall(np.arange(100.0),
+                                                               wf_increment=dt, wf_start_time=T0)])
+        writer.write_segment([hall(np.arange(100.0),
+                                   wf_start_time=T0 + np.timedelta64(3600, "s"))])
+    raw = path.read_bytes().replace("°C".encode(), b"\xb0C\x00")   # cp1252, same length
+    path.write_bytes(raw)
+    assert "two acquisitions" in read_record(path).info["g/a"].rate_conflict

@@ -23,9 +23,11 @@ def _flap(proj, run_id):
 
 
 def test_without_run_records_every_output_is_made_again(tmp_path):
+    from smartrotor.pipeline.ingest import process_run
+
     proj = copy_project(tmp_path / "proj")
-    small(proj / "data/raw/camp", 1)
-    small(tmp_path / "other", 7)               # the same layout, other signals
+    small(proj / "data/raw/camp", 1, n=2)
+    small(tmp_path / "other", 7, n=2)          # the same layout, other signals
     assert run(proj).returncode == 0
     before = _flap(proj, "p1")
     # Snakemake's records gone, the record replaced by another with an older time
@@ -37,10 +39,11 @@ def test_without_run_records_every_output_is_made_again(tmp_path):
     res = run(proj)
     assert res.returncode == 0, res.stdout + res.stderr
     assert "no record of earlier runs" in res.stdout
-    clean = copy_project(tmp_path / "clean")
-    shutil.copytree(proj / "data/raw/camp", clean / "data/raw/camp")
-    assert run(clean).returncode == 0
-    assert _flap(proj, "p1") == _flap(clean, "p1") != before
+    # the reference: the replaced record through the per-record ingest alone
+    ref = process_run(proj / "data/raw/camp", "p1", tmp_path / "p1.h5", tmp_path / "p1.json")
+    assert float(_flap(proj, "p1")) == pytest.approx(ref["results"]["flap_amplitude_deg"],
+                                                     rel=1e-9)   # CSV: 10 digits
+    assert _flap(proj, "p1") != before
     # with the records back, an unchanged project is up to date
     res = run(proj)
     assert "no record of earlier runs" not in res.stdout and "up to date" in res.stdout
@@ -67,7 +70,4 @@ def test_a_run_beside_a_run_in_progress_stops_and_touches_nothing(tmp_path):
     assert "another run is in progress" in res.stderr
     assert tmp.is_file() and (locks / "0.input.lock").is_file()
     assert not (proj / "data/processed/logs").exists()
-    # the first run gone: the next run removes its lock and its temporary file, and runs
-    res = run(proj)
-    assert res.returncode == 0, res.stdout + res.stderr
-    assert not tmp.exists() and "resuming" in res.stdout
+    # (the first run gone, the next removes its lock and resumes: test_batch_resume.py)

@@ -43,6 +43,8 @@ _TIME_NAMES = {"time", "t", "zeit"}
 _TIME_SUFFIX = re.compile(r"^(?P<name>time|t|zeit)[ _-](?P<unit>s|sec|secs|seconds|ms|msec|us|"
                           r"µs|μs|usec|ns|min)$", re.IGNORECASE)
 _DELIMITERS = ("\t", ";", ",", "|")
+#: a number written with a '.' (a decimal point, or a thousands separator: 1.380, -0.5e3)
+_DOT_NUMBER = re.compile(r"^\s*[-+]?[\d.,]*\.[\d.,]*(?:[eE][-+]?\d+)?\s*$")
 _SEP_LINE = re.compile(r'^\s*"?sep=(?P<d>[\t;,|])"?[\t;,|]*\s*$', re.IGNORECASE)
 _DECIMAL_COMMA = re.compile(r"^\s*[-+]?\d*,\d+(?:[eE][-+]?\d+)?\s*$")
 _TIME_UNITS = {"sec": "s", "secs": "s", "seconds": "s", "msec": "ms", "usec": "us", "µs": "us",
@@ -172,13 +174,13 @@ def read_csv(path: str | Path) -> Record:
         raise RecordError(f"{path}: no time column (a column named 'time', 't', 'time [ms]', "
                           f"'time_s' ...) in the header {header}")
     tcol, t_unit, assumed = found
-    if len(set(names)) != len(names):
-        dupes = sorted({n for n in names if names.count(n) > 1})
-        raise RecordError(f"{path}: column name(s) {dupes} repeated in the header")
     for i, cells in table:
         if len(cells) != len(names):
             raise RecordError(f"{path} line {i}: {len(cells)} fields, the header has "
                               f"{len(names)} (delimiter {delimiter!r})")
+    if len(set(names)) != len(names):
+        dupes = sorted({n for n in names if names.count(n) > 1})
+        raise RecordError(f"{path}: column name(s) {dupes} repeated in the header")
     if len(table) < 2:
         raise RecordError(f"{path}: expected at least 2 rows of samples, got {len(table)}")
     # with the delimiter ',' a cell holds a comma only if it was quoted: "1,250" may be a
@@ -254,22 +256,27 @@ def _to_array(path: Path, table: list[tuple[int, list[str]]], names: list[str],
     A column with a non-numeric cell (an Excel ``#N/A``, a marker column of text) is not
     samples: it is listed with the line and value, and refused only if a campaign maps it.
     """
+    if comma:
+        # with a decimal comma, a '.' in a number is a thousands separator ('1.380' = 1380) or a
+        # decimal point: 1.380 was read as 1.38 beside -883 read right (a thrust 3.7 times too
+        # low); and a decimal point anywhere says the commas may be thousands separators
+        # ('1,380' rpm beside '12.5'), so the whole file is refused
+        for i, row in table:
+            for name, c in zip(names, row, strict=True):
+                if "." in c and _DOT_NUMBER.match(c):
+                    raise RecordError(
+                        f"{path} line {i}: column {name!r}: {c!r} has a '.' in a file with "
+                        "decimal commas (a thousands separator, or a decimal point?); write the "
+                        "numbers without thousands separators")
     cells = [[(c.replace(",", ".") if comma else c) or "nan" for c in row] for _, row in table]
+    try:             # the whole table at once where every cell is a number (the usual file)
+        return np.array(cells, dtype=float), {}
+    except ValueError:
+        pass
     lines = [i for i, _ in table]
     data = np.full((len(cells), len(names)), np.nan)
     unreadable: dict[int, str] = {}
     for j, name in enumerate(names):
-        if comma:
-            # with a decimal comma, a '.' is a thousands separator ('1.380' = 1380) or a
-            # decimal point: 1.380 was read as 1.38 beside -883 read right (a thrust 3.7 times
-            # too low)
-            bad = next(((i, row[j]) for i, row in table if "." in row[j]
-                        and row[j].strip().lower() not in ("nan", "inf", "-inf", "+inf")), None)
-            if bad is not None:
-                unreadable[j] = (f"line {bad[0]}: column {name!r}: {bad[1]!r} has a '.' in a "
-                                 "file with decimal commas (a thousands separator, or a decimal "
-                                 "point?); write the numbers without thousands separators")
-                continue
         column = [row[j] for row in cells]
         try:
             data[:, j] = np.array(column, dtype=float)

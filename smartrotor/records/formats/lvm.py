@@ -251,18 +251,31 @@ def read_lvm(path: str | Path) -> Record:
     return Record.build(path, "lvm", channels, info, notes)
 
 
+_DATE = re.compile(r"^(\d{4})[/-](\d{1,2})[/-](\d{1,2})$")
+_TIME = re.compile(r"^(\d{1,2}):(\d{2}):(\d{2})(?:\.(\d+))?\s*(AM|PM)?$", re.IGNORECASE)
+
+
 def _start_stamp(date: Any, time: Any) -> str:
     """ISO time of a channel's ``Date`` and ``Time`` header fields ("" if none or unreadable).
 
     LabVIEW writes ``2024/03/01`` and ``10:15:02.0500000000000000000`` (any number of
-    decimals); with ``Time_Pref Relative`` a channel's ``X0`` counts from them, so channels of
-    one file whose stamps differ were not started together.
+    decimals; a 12-hour clock with AM/PM is taken too); with ``Time_Pref Relative`` a channel's
+    ``X0`` counts from them, so channels of one file whose stamps differ were not started
+    together.  Other forms (a locale's day-first date) give "" and the channels are compared by
+    their ``X0`` alone.
     """
-    d, t = _text(date).replace("/", "-"), _text(time)
+    d = _DATE.match(_text(date))
+    t = _TIME.match(_text(time))
     if not d or not t:
         return ""
-    whole, _, frac = t.partition(".")
-    stamp = f"{d}T{whole}" + (f".{frac[:9]}" if frac else "")
+    hour, minute, second = int(t[1]), int(t[2]), int(t[3])
+    if t[5]:
+        if not 1 <= hour <= 12:
+            return ""
+        hour = hour % 12 + (12 if t[5].upper() == "PM" else 0)
+    frac = (t[4] or "")[:9]
+    stamp = (f"{int(d[1]):04d}-{int(d[2]):02d}-{int(d[3]):02d}T{hour:02d}:{minute:02d}:"
+             f"{second:02d}" + (f".{frac}" if frac else ""))
     try:
         if np.isnat(np.datetime64(stamp, "ns")):
             return ""

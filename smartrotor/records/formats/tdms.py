@@ -272,27 +272,27 @@ def _read_channels(path: Path, tdms: Any, warned: _NptdmsWarnings
     return channels, info, list(dict.fromkeys(notes))
 
 
-def _stamp(value: Any) -> Any:
-    """Return a ``wf_start_time`` that is a datetime, else None (a string is said elsewhere)."""
-    import datetime as _dt
-
-    return value if isinstance(value, _dt.datetime) else None
-
-
 def _object_path(group: str, channel: str) -> str:
     """Return the TDMS object path of a channel, ``/'group'/'channel'`` (quotes doubled)."""
     return "/'{}'/'{}'".format(group.replace("'", "''"), channel.replace("'", "''"))
+
+
+#: the least tolerance [s] of a restated start: writers that store microseconds (numpy's
+#: datetime64[us], Python's datetime) put each chunk's start up to 0.5 us off its samples
+_START_TOLERANCE = 1e-6
 
 
 def _segment_timing(path: Path, info: dict[str, ChannelInfo]) -> dict[str, ChannelInfo]:
     """Check each channel's waveform timing segment by segment (npTDMS keeps the last values).
 
     A later segment may declare ``wf_start_time`` / ``wf_start_offset`` again: the start of its
-    own samples (continuous logging), or the first segment's values restated -- both one
-    record.  Any other start, or another ``wf_increment``, is a second acquisition appended to
-    the file (LabVIEW's "open or create" and another write): its samples would be spliced to
-    the first's as one record, so the channel gets a time-base conflict naming the segment.
-    A channel's start is its first declaration (npTDMS gives its last).
+    own samples (continuous logging), or the first start restated -- both one record.  Any
+    other start, or another ``wf_increment``, is a second acquisition appended to the file
+    (LabVIEW's "open or create" and another write): its samples would be spliced to the first's
+    as one record, so the channel gets a time-base conflict naming the segment.  Declarations
+    with no samples between them (a segment of properties only) are one declaration, the last
+    value counting.  A channel starts at its first declared start, less the samples it had
+    before it (npTDMS gives its last).
     """
     from dataclasses import replace
 
@@ -306,46 +306,65 @@ def _segment_timing(path: Path, info: dict[str, ChannelInfo]) -> dict[str, Chann
         decls = found.get(_object_path(inf.group, inf.name), [])
         if not decls or inf.kind not in ("signal", "empty"):
             continue
-        first = decls[0].values
-        stamp0 = _stamp(first.get("wf_start_time"))
-        offset0 = _finite(first.get("wf_start_offset", 0.0) or 0.0)
-        increment = _finite(first.get("wf_increment"))
-        conflict = ""
-        for d in decls[1:]:
-            if d.samples_before == 0:
-                continue
-            if "wf_increment" in d.values:
-                inc = _finite(d.values["wf_increment"])
-                if math.isfinite(increment) and not math.isclose(inc, increment, rel_tol=1e-9):
-                    conflict = (f"wf_increment changes from {increment:g} s to {inc:g} s at "
-                                f"sample {d.samples_before} (segment {d.segment + 1}): two "
-                                "acquisitions in one file, not one record (split the file)")
-                    break
-                increment = inc
-            if not math.isfinite(increment) or not ({"wf_start_time", "wf_start_offset"}
-                                                    & set(d.values)):
-                continue
-            stamp = _stamp(d.values["wf_start_time"]) if "wf_start_time" in d.values else stamp0
-            offset = _finite(d.values.get("wf_start_offset", offset0) or 0.0)
-            if (stamp is None) != (stamp0 is None) or not math.isfinite(offset + offset0):
-                continue
-            shift = ((stamp - stamp0).total_seconds() if stamp is not None else 0.0) \
-                + offset - offset0
-            since = d.samples_before - decls[0].samples_before    # samples since the first
-            late = shift - since * increment
-            if abs(shift) > 0.5 * increment and abs(late) > 0.5 * increment:
-                conflict = (f"segment {d.segment + 1} restarts channel {inf.name!r} "
-                            f"{late:+.6g} s from where its {since} samples since its first "
-                            "start end (a new wf_start_time or wf_start_offset): two acquisitions "
-                            "appended to one file, not one record (split the file)")
-                break
-        start = inf.start_time
-        if stamp0 is not None:
-            start = _iso(stamp0.replace(tzinfo=None))
-        t0 = offset0 if "wf_start_offset" in first and math.isfinite(offset0) else inf.t0_s
+        rate_inc = 1.0 / inf.rate_hz if inf.rate_hz > 0 else math.nan
+        conflict, ref, inc = _timing_of(inf.name, decls, rate_inc)
+        start, t0 = inf.start_time, inf.t0_s
+        if ref is not None:
+            stamp, offset, n = ref
+            if stamp is not None:
+                start = stamp.shifted_iso(-n * inc if math.isfinite(inc) else 0.0)
+            if math.isfinite(offset):
+                t0 = offset
         out[key] = replace(inf, start_time=start, rate_conflict=inf.rate_conflict or conflict,
                            t0_s=t0)
     return out
+
+
+def _timing_of(name: str, decls: list, fallback_inc: float) -> tuple[str, Any, float]:
+    """Conflict ("" if none), first start ``(stamp, offset, samples before)``, increment."""
+    from smartrotor.records.formats.tdms_segments import Stamp
+
+    groups: list[tuple[int, int, dict]] = []         # (samples before, segment, values)
+    for d in decls:                                  # no samples in between: one declaration
+        if groups and groups[-1][0] == d.samples_before:
+            groups[-1] = (d.samples_before, d.segment, {**groups[-1][2], **d.values})
+        else:
+            groups.append((d.samples_before, d.segment, dict(d.values)))
+    inc = math.nan
+    stamp, offset = None, 0.0
+    ref = None
+    for n, segment, values in groups:
+        if "wf_increment" in values:
+            new = _finite(values["wf_increment"])
+            if math.isfinite(inc) and not math.isclose(new, inc, rel_tol=1e-9):
+                return (f"wf_increment changes from {inc:g} s to {new:g} s at sample {n} "
+                        f"(segment {segment + 1}): two acquisitions in one file, not one record "
+                        "(split the file)"), ref, inc
+            inc = new
+        if not {"wf_start_time", "wf_start_offset"} & set(values):
+            continue
+        if "wf_start_time" in values:
+            stamp = values["wf_start_time"] if isinstance(values["wf_start_time"], Stamp) \
+                else None
+        if "wf_start_offset" in values:
+            offset = _finite(values["wf_start_offset"] or 0.0)
+        if ref is None:
+            ref = (stamp, offset, n)
+            continue
+        step = inc if math.isfinite(inc) else fallback_inc
+        if not math.isfinite(step) or (stamp is None) != (ref[0] is None) \
+                or not math.isfinite(offset + ref[1]):
+            continue
+        shift = (stamp.minus(ref[0]) if stamp is not None else 0.0) + offset - ref[1]
+        since = n - ref[2]                           # samples since the first start
+        late = shift - since * step
+        tol = max(0.5 * step, _START_TOLERANCE)
+        if abs(shift) > tol and abs(late) > tol:
+            return (f"segment {segment + 1} restarts channel {name!r} {late:+.6g} s from where "
+                    f"its {since} samples since its first start end (a new wf_start_time or "
+                    "wf_start_offset): two acquisitions appended to one file, not one record "
+                    "(split the file)"), ref, inc
+    return "", ref, inc if math.isfinite(inc) else fallback_inc
 
 
 #: the NI_Scale[i]_Scale_Type values npTDMS applies (nptdms.scaling); it returns the raw,

@@ -15,7 +15,6 @@ size; a corrupt header) give None: the caller then has only npTDMS's values.
 
 from __future__ import annotations
 
-import datetime as _dt
 import struct
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -33,7 +32,34 @@ _FORMATS = {1: "b", 2: "h", 3: "i", 4: "q", 5: "B", 6: "H", 7: "I", 8: "Q", 9: "
             0x19: "f", 0x1A: "d", 0x21: "?"}
 #: the waveform properties followed
 WAVEFORM = ("wf_start_time", "wf_start_offset", "wf_increment")
-_EPOCH_1904 = _dt.datetime(1904, 1, 1, tzinfo=_dt.UTC)
+
+
+@dataclass(frozen=True)
+class Stamp:
+    """A TDMS timestamp, exactly: whole seconds since 1904-01-01 UTC and 2^-64 fractions.
+
+    Kept as integers, so that starts of MHz records compare to the sample (a ``datetime`` has
+    microseconds only) and any value the format can hold is taken (a ``datetime`` ends at 9999).
+    """
+
+    seconds: int
+    fraction: int
+
+    def minus(self, other: Stamp) -> float:
+        """Return ``self - other`` [s]."""
+        return (self.seconds - other.seconds) + (self.fraction - other.fraction) / 2.0**64
+
+    def shifted_iso(self, by: float) -> str:
+        """ISO time of ``self + by`` seconds, to the nanosecond ("" if numpy cannot hold it)."""
+        import numpy as np
+
+        try:
+            ns = round((self.fraction / 2.0**64 + by) * 1e9)
+            t = (np.datetime64("1904-01-01T00:00:00", "ns")
+                 + np.timedelta64(self.seconds, "s") + np.timedelta64(ns, "ns"))
+        except (OverflowError, ValueError):
+            return ""
+        return "" if np.isnat(t) else str(t)
 
 
 class _Unreadable(Exception):
@@ -58,8 +84,7 @@ class Declaration:
     samples_before : int
         The channel's samples in the segments before it.
     values : dict
-        The properties of :data:`WAVEFORM` it declares (``wf_start_time`` as an aware UTC
-        ``datetime``).
+        The properties of :data:`WAVEFORM` it declares (``wf_start_time`` as a :class:`Stamp`).
     """
 
     segment: int
@@ -163,7 +188,9 @@ def _read_metadata(fh: BinaryIO, e: str, objects: dict[str, _Object],
         for _ in range(n_props):
             name = _string(fh, e)
             (dtype,) = struct.unpack(e + "I", fh.read(4))
-            props[name] = _value(fh, e, dtype)
+            value = _value(fh, e, dtype, name in WAVEFORM)
+            if name in WAVEFORM:
+                props[name] = value
         out.append((path, props))
     return out
 
@@ -173,22 +200,25 @@ def _string(fh: BinaryIO, e: str) -> str:
     raw = fh.read(n)
     if len(raw) != n:
         raise _Unreadable("cut string")
-    return raw.decode("utf-8")
+    return raw.decode("utf-8", errors="replace")     # as npTDMS: a Latin-1 unit is no stop
 
 
-def _value(fh: BinaryIO, e: str, dtype: int) -> Any:
+def _value(fh: BinaryIO, e: str, dtype: int, wanted: bool) -> Any:
+    """Return a property's value (None for one not ``wanted``: its bytes are skipped)."""
     if dtype == _STRING:
         return _string(fh, e)
     if dtype == _TIMESTAMP:
         raw = fh.read(16)
+        if len(raw) != 16:
+            raise _Unreadable("cut timestamp")
         if e == "<":
             fraction, seconds = struct.unpack("<Qq", raw)
         else:
             seconds, fraction = struct.unpack(">qQ", raw)
-        micro = round(fraction / 2**64 * 1e6)
-        return _EPOCH_1904 + _dt.timedelta(seconds=seconds, microseconds=micro)
+        return Stamp(seconds, fraction) if wanted else None
     if dtype in _FORMATS:
-        return struct.unpack(e + _FORMATS[dtype], fh.read(_SIZES[dtype]))[0]
+        raw = fh.read(_SIZES[dtype])
+        return struct.unpack(e + _FORMATS[dtype], raw)[0] if wanted else None
     if dtype in _SIZES:       # complex values: not a waveform property, skipped
         fh.read(_SIZES[dtype])
         return None
