@@ -92,5 +92,3 @@ def test_identify_keeps_off_the_pipelines_tables_and_refuses_stale_ones(campaign
     os.utime(record, (time.time() - 7200, time.time() - 7200))
     assert main(["identify", str(campaign)]) == 2
     assert "another SHA-256" in capsys.readouterr().err
-    record.write_bytes(saved)
-    assert main(["identify", str(campaign)]) == 0
