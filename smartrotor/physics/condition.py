@@ -50,6 +50,9 @@ def _number(name: str, value: object, optional: bool = False) -> float | None:
     The keyword API takes numbers only: ``"95"`` would be a typo of the caller, ``True`` for
     ``rpm`` a swapped argument.
     """
+    kind = type(value)
+    if kind is float or kind is int:          # the usual case, before the slower ABC test
+        return float(value)
     if value is None and optional:
         return None
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
@@ -62,7 +65,9 @@ def _flag(name: str, value: object, optional: bool = False) -> bool | None:
     """``value`` as a bool, refusing anything else (``"no"`` is a true string in Python)."""
     if value is None and optional:
         return None
-    if not isinstance(value, (bool, np.bool_)):
+    if value is True or value is False:
+        return value
+    if not isinstance(value, np.bool_):
         raise InputError(f"{name} must be True or False (got {value!r} of type "
                          f"{type(value).__name__})")
     return bool(value)
@@ -110,9 +115,12 @@ class Condition:
 
     def __post_init__(self) -> None:
         for name in ("omega", "excitation_hz", "voltage_rms", "ac_bias", "collective"):
-            object.__setattr__(self, name, _number(name, getattr(self, name)))
-        object.__setattr__(self, "pressure", _number("pressure", self.pressure, optional=True))
-        object.__setattr__(self, "bearing", _flag("bearing", self.bearing, optional=True))
+            if type(getattr(self, name)) is not float:       # (replace() passes floats again)
+                object.__setattr__(self, name, _number(name, getattr(self, name)))
+        if self.pressure is not None and type(self.pressure) is not float:
+            object.__setattr__(self, "pressure", _number("pressure", self.pressure))
+        if self.bearing is not None and self.bearing is not True and self.bearing is not False:
+            object.__setattr__(self, "bearing", _flag("bearing", self.bearing))
         checks = [
             (math.isfinite(self.omega) and self.omega >= 0,
              f"rotor speed must be >= 0 (got {self.omega!r} rad/s)"),
@@ -175,8 +183,11 @@ class Overrides:
 
     def __post_init__(self) -> None:
         for name in ("mu", "zeta", "linkage_arm"):
-            object.__setattr__(self, name, _number(name, getattr(self, name), optional=True))
-        object.__setattr__(self, "mass_balanced", _flag("mass_balanced", self.mass_balanced))
+            value = getattr(self, name)
+            if value is not None and type(value) is not float:
+                object.__setattr__(self, name, _number(name, value))
+        if self.mass_balanced is not True and self.mass_balanced is not False:
+            object.__setattr__(self, "mass_balanced", _flag("mass_balanced", self.mass_balanced))
         if self.zeta is not None and not (math.isfinite(self.zeta) and 0 <= self.zeta < 1):
             raise InputError(f"zeta must lie in [0, 1) (got {self.zeta!r})")
         if self.linkage_arm is not None and not (math.isfinite(self.linkage_arm)
