@@ -158,3 +158,31 @@ def test_spreadsheet_serial_days_without_a_unit_are_refused(tmp_path):
     path = _write(tmp_path / "days.csv", ["Time,Hall [V]"], rows)
     with pytest.raises(RecordError, match="spreadsheet serial dates"):
         read_record(path)
+
+
+@pytest.mark.parametrize("delimiter, decimal, spaces", [
+    (",", ".", ""), (";", ",", ""), ("\t", ".", " "), ("|", ",", ""), (";", ".", "  ")])
+def test_the_fast_parse_gives_the_general_paths_numbers(tmp_path, monkeypatch, delimiter,
+                                                        decimal, spaces):
+    """numpy's C parser (files whose every cell is a number) against the general path cell by
+    cell (Python's float): the same doubles, rate and channels.  Reference: the general path."""
+    import smartrotor.records.formats.csv as reader
+
+    rng = np.random.default_rng(1)
+    values = rng.standard_normal((400, 3)) * [1.0, 1e-4, 3e5]
+    rows = [delimiter.join([f"{t:.7f}"] + [f"{spaces}{v:.9g}" for v in row]).replace(
+        ".", decimal) for t, row in zip(np.arange(400) / 2000.0, values, strict=True)]
+    path = _write(tmp_path / "n.csv", [delimiter.join(["time [s]", "a [V]", "b [V]", "c [N]"])],
+                  rows)
+    taken, parse = [], reader._fast_samples
+    monkeypatch.setattr(reader, "_fast_samples", lambda *args: taken.append(parse(*args))
+                        or taken[-1])
+    fast = read_record(path)
+    assert taken[-1] is not None                      # the fast path was taken
+    monkeypatch.setattr(reader, "_fast_samples", lambda *args: None)
+    general = read_record(path)
+    assert list(fast.channels) == list(general.channels) == ["a", "b", "c"]
+    for k in fast.channels:
+        np.testing.assert_array_equal(fast.channels[k], general.channels[k])
+    assert fast.sample_rate_hz == general.sample_rate_hz
+    assert fast.notes == general.notes

@@ -26,6 +26,7 @@ Accepted variants (``data/raw/README.md``):
 from __future__ import annotations
 
 import csv as _csv
+import io
 import re
 from pathlib import Path
 
@@ -160,36 +161,41 @@ def read_csv(path: str | Path) -> Record:
         if len(cells) == len(names) and all(_is_unit_cell(c) for c in cells):
             units = [c.strip("[]() ") for c in cells]
             rows = rows[1:]
-    table = [(i, _fields(ln, delimiter)) for i, ln in rows]
-    # unnamed columns at the end whose cells are all empty: 'a,b,,' from a spreadsheet
-    n = len(names)
-    while n > 1 and not names[n - 1] and not units[n - 1] and all(
-            len(cells) == len(names) and not cells[n - 1] for _, cells in table):
-        n -= 1
-    if n < len(names):
-        names, units, header = names[:n], units[:n], header[:n]
-        table = [(i, cells[:n]) for i, cells in table]
+    # with the delimiter ',' a cell holds a comma only if it was quoted: "1,250" may be a
+    # decimal comma or a thousands separator, and is refused (non-numeric) rather than guessed
+    comma = delimiter != "," and any(_DECIMAL_COMMA.match(c) for _, ln in rows[:50]
+                                     for c in _fields(ln, delimiter))
+    # every cell a number, no quotes: numpy's C parser (the usual record, ~10x faster)
+    data = _fast_samples(rows, delimiter, len(names), comma)
+    unreadable: dict[int, str] = {}
+    if data is None:
+        table = [(i, _fields(ln, delimiter)) for i, ln in rows]
+        # unnamed columns at the end whose cells are all empty: 'a,b,,' from a spreadsheet
+        n = len(names)
+        while n > 1 and not names[n - 1] and not units[n - 1] and all(
+                len(cells) == len(names) and not cells[n - 1] for _, cells in table):
+            n -= 1
+        if n < len(names):
+            names, units, header = names[:n], units[:n], header[:n]
+            table = [(i, cells[:n]) for i, cells in table]
+        for i, cells in table:
+            if len(cells) != len(names):
+                raise RecordError(f"{path} line {i}: {len(cells)} fields, the header has "
+                                  f"{len(names)} (delimiter {delimiter!r})")
     found = time_column(names, units)
     if found is None:
         raise RecordError(f"{path}: no time column (a column named 'time', 't', 'time [ms]', "
                           f"'time_s' ...) in the header {header}")
     tcol, t_unit, assumed = found
-    for i, cells in table:
-        if len(cells) != len(names):
-            raise RecordError(f"{path} line {i}: {len(cells)} fields, the header has "
-                              f"{len(names)} (delimiter {delimiter!r})")
     if len(set(names)) != len(names):
         dupes = sorted({n for n in names if names.count(n) > 1})
         raise RecordError(f"{path}: column name(s) {dupes} repeated in the header")
-    if len(table) < 2:
-        raise RecordError(f"{path}: expected at least 2 rows of samples, got {len(table)}")
-    # with the delimiter ',' a cell holds a comma only if it was quoted: "1,250" may be a
-    # decimal comma or a thousands separator, and is refused (non-numeric) rather than guessed
-    comma = delimiter != "," and any(_DECIMAL_COMMA.match(c) for _, cells in table[:50]
-                                     for c in cells)
+    if len(rows) < 2:
+        raise RecordError(f"{path}: expected at least 2 rows of samples, got {len(rows)}")
     if comma:
         notes.append(f"decimal_comma: {path.name} uses a decimal comma")
-    data, unreadable = _to_array(path, table, names, comma)
+    if data is None:
+        data, unreadable = _to_array(path, table, names, comma)
     if tcol in unreadable:
         raise RecordError(f"{path} {unreadable[tcol]}")
     try:
@@ -201,7 +207,7 @@ def read_csv(path: str | Path) -> Record:
     steps = np.diff(t)
     if np.any(~(steps > 0)):
         first = int(np.flatnonzero(~(steps > 0))[0])
-        raise RecordError(f"{path} line {table[first + 1][0]}: time column {header[tcol]!r} "
+        raise RecordError(f"{path} line {rows[first + 1][0]}: time column {header[tcol]!r} "
                           f"is not increasing ({t[first]:.9g} s, then {t[first + 1]:.9g} s)")
     # the mean step: times printed with few decimals (0.3, 0.4, 0.3 ms at 3 kHz) have a
     # median step that is off by the print resolution, their mean step is not
@@ -247,6 +253,31 @@ def _is_unit_cell(cell: str) -> bool:
     except ValueError:
         return bool(re.fullmatch(r"[\[(]?[A-Za-zµμ°%/*^.\-0-9 ]{1,16}[\])]?", c))
     return False
+
+
+def _fast_samples(rows: list[tuple[int, str]], delimiter: str, width: int,
+                  comma: bool) -> np.ndarray | None:
+    """Every row as floats by numpy's parser, or None where the general path must judge.
+
+    Taken only when no line holds a quote, every line has ``width`` fields, and (with a decimal
+    comma) no line holds a '.': then every cell must be a number, or the parse fails and the
+    general path names the cell.  The same numbers as the general path (both parse decimal
+    text to the nearest double).
+    """
+    lines = [ln for _, ln in rows]
+    if not lines or any('"' in ln or ln.count(delimiter) != width - 1 for ln in lines):
+        return None
+    body = "\n".join(lines)
+    if comma:
+        if "." in body:
+            return None
+        body = body.replace(",", ".")
+    try:
+        data = np.loadtxt(io.StringIO(body), delimiter=delimiter, dtype=float, ndmin=2,
+                          comments=None)
+    except ValueError:
+        return None
+    return data if data.shape == (len(lines), width) else None
 
 
 def _to_array(path: Path, table: list[tuple[int, list[str]]], names: list[str],
