@@ -549,6 +549,9 @@ class ModelWorkspace:
         (:func:`smartrotor.physics.model.hover_trim_and_rows`).
     tip_twist_row : ndarray or None
         Elastic twist at the blade tip per blade modal coordinate [rad].
+    stall_note : str or None
+        Why the steady trim lies beyond the blade model's lift range ("" if it does not;
+        :func:`smartrotor.physics.model.stall_note`).
     bender_sheets : tuple or None
         The bender's sheets for the depoling check of every drive
         (:func:`smartrotor.physics.structure.bender.sheet_arrays`).
@@ -558,6 +561,7 @@ class ModelWorkspace:
     stability: tuple[float, float] | None = None
     trim_rows: tuple | None = None
     tip_twist_row: Array | None = None
+    stall_note: str | None = None
     bender_sheets: tuple | None = None
 
 

@@ -101,32 +101,43 @@ MAX_FLAP_DEG = 30.0
 MAX_SECTION_LIFT_COEFFICIENT = 1.0
 
 
-def model_range_note(model: CoupledModel, trim: HoverTrim | None,
-                     flap_half_pp_deg: float) -> str:
-    """Why a prediction lies beyond the model's range ("" if it does not).
+def stall_note(model: CoupledModel, trim: HoverTrim | None) -> str:
+    """Why a model's steady trim lies beyond its linear blade lift ("" if it does not).
 
     Parameters
     ----------
     model : CoupledModel
     trim : HoverTrim or None
         The steady hover trim (None at rest or in still air).
+    """
+    if trim is None or not trim.radii.size:
+        return ""
+    rot, cond = model.rotor, model.condition
+    dynamic = 0.5 * model.atmosphere.density * (cond.omega * trim.radii) ** 2 * rot.rotor.chord
+    cl = np.abs(trim.lift) / np.maximum(dynamic, 1e-300)
+    worst = int(np.argmax(cl))
+    if cl[worst] <= MAX_SECTION_LIFT_COEFFICIENT:
+        return ""
+    return (f"steady section lift coefficient {cl[worst]:.3g} at "
+            f"{trim.radii[worst] / rot.rotor.radius:.2f}R beyond "
+            f"{MAX_SECTION_LIFT_COEFFICIENT:g}: the blade would stall (the model's blade lift is "
+            "linear)")
+
+
+def model_range_note(flap_half_pp_deg: float, stall: str) -> str:
+    """Why a prediction lies beyond the model's range ("" if it does not).
+
+    Parameters
+    ----------
     flap_half_pp_deg : float
         Predicted flap half peak-to-peak [deg].
+    stall : str
+        The model's :func:`stall_note` (kept in its workspace: it depends on the trim alone).
     """
-    notes = []
+    notes = [stall] if stall else []
     if flap_half_pp_deg > MAX_FLAP_DEG:
-        notes.append(f"flap +-{flap_half_pp_deg:.3g} deg beyond the +-{MAX_FLAP_DEG:g} deg of "
-                     "the model's small-angle linkage and flap aerodynamics")
-    if trim is not None and trim.radii.size:
-        rot, cond = model.rotor, model.condition
-        dynamic = 0.5 * model.atmosphere.density * (cond.omega * trim.radii) ** 2 * rot.rotor.chord
-        cl = np.abs(trim.lift) / np.maximum(dynamic, 1e-300)
-        worst = int(np.argmax(cl))
-        if cl[worst] > MAX_SECTION_LIFT_COEFFICIENT:
-            notes.append(f"steady section lift coefficient {cl[worst]:.3g} at "
-                         f"{trim.radii[worst] / rot.rotor.radius:.2f}R beyond "
-                         f"{MAX_SECTION_LIFT_COEFFICIENT:g}: the blade would stall (the model's "
-                         "blade lift is linear)")
+        notes.insert(0, f"flap +-{flap_half_pp_deg:.3g} deg beyond the +-{MAX_FLAP_DEG:g} deg "
+                        "of the model's small-angle linkage and flap aerodynamics")
     return "; ".join(notes)
 
 
@@ -278,6 +289,7 @@ def hover_trim_and_rows(model: CoupledModel) -> tuple[HoverTrim | None, LoadRows
             trim = steady_hover(model.blade, hover_aero(model.rotor), cond.collective,
                                 model.atmosphere)
         ws.trim_rows = (trim, load_rows(model, trim))
+        ws.stall_note = stall_note(model, trim)
     return ws.trim_rows
 
 
@@ -315,7 +327,7 @@ def _prediction(model: CoupledModel, sol, solver: str) -> Prediction:
     orbit_stable = bool(getattr(sol, "orbit_stable", True))
     mesh = getattr(sol, "mesh", None)
     half_pp = math.degrees(0.5 * (delta_t.max() - delta_t.min()))
-    note = model_range_note(model, trim, half_pp)
+    note = model_range_note(half_pp, ws.stall_note or "")
     if note:
         warnings.warn(f"the prediction lies beyond the model's range: {note}", RuntimeWarning,
                       stacklevel=3)
