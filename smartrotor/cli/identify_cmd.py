@@ -70,11 +70,12 @@ def _stale(campaign: Path, processed: Path) -> str | None:
     tables = {str(r.get("run_id")) for name in ("test_points.csv", "ringdowns.csv")
               if (processed / name).is_file() for r in read_csv(processed / name)}
     if set(runs) != tables:
-        extra, missing = sorted(tables - set(runs)), sorted(set(runs) - tables)
-        return ("the tables' rows are not the run sheet's ("
-                + "; ".join(x for x in (extra and f"not in the run sheet: {', '.join(extra)}",
-                                        missing and f"not in the tables: {', '.join(missing)}")
-                            if x) + ")")
+        parts = []
+        if tables - set(runs):
+            parts.append(f"not in the run sheet: {', '.join(sorted(tables - set(runs)))}")
+        if set(runs) - tables:
+            parts.append(f"not in the tables: {', '.join(sorted(set(runs) - tables))}")
+        return f"the tables' rows are not the run sheet's ({'; '.join(parts)})"
     for run_id, row in runs.items():
         record = campaign / str(row.get("file") or "")
         summary = processed / "records" / f"{run_id}.json"
