@@ -7,10 +7,10 @@ report draws the model as a curve rather than as straight segments between test 
 every test point itself (for the residuals), both
 
 - at the **configured** parameters (the rotor file's μ and ζ), and
-- at the **identified** ones, when the campaign has them (rows of ``identified.csv`` /
-  ``identified_parameters.csv`` with ``parameter`` in ``zeta``, ``mu_bearing``,
-  ``mu_no_bearing``): ``zeta=`` and ``mu=`` overrides of :func:`smartrotor.predict`, μ by the
-  bearing of the series.
+- at the **identified** ones, when the campaign has them: the rotor of
+  :func:`smartrotor.pipeline.identified.identified_rotor` (per parameter the ``ok``,
+  identifiable row of ``identified.csv`` with the narrowest interval — the model of the
+  identified columns of ``predictions.csv``, so the curves pass through those values).
 
 The report only plots this table; nothing here draws.  Columns carry their units:
 
@@ -42,6 +42,7 @@ from smartrotor.errors import ConfigError, InputError, SmartrotorError
 from smartrotor.fileio import csv_number, read_csv, write_csv
 from smartrotor.physics.model import ModelCache, predict
 from smartrotor.pipeline.campaigns import rotor_file
+from smartrotor.pipeline.identified import identified_rotor
 from smartrotor.pipeline.points import ENVIRONMENT, conditions
 from smartrotor.records.campaign import load_campaign
 from smartrotor.units import yes_no
@@ -49,8 +50,6 @@ from smartrotor.units import yes_no
 #: default number of conditions along a swept variable (50–200 asked; 50 keeps a Froude rpm
 #: sweep, one model assembly per speed, near 5 s per curve)
 N_POINTS = 50
-
-IDENTIFIABLE = ("zeta", "mu_bearing", "mu_no_bearing")
 
 COLUMNS = [
     "series", "curve", "kind", "run_id", "swept",
@@ -92,43 +91,6 @@ def swept_variable(rows: Sequence[Mapping[str, Any]]) -> str:
 def _median(rows: Sequence[Mapping[str, Any]], key: str, default: float) -> float:
     vals = [v for r in rows if (v := csv_number(r, key)) is not None]
     return float(np.median(vals)) if vals else default
-
-
-def identified_overrides(identified: Sequence[Mapping[str, Any]],
-                         campaign: str | None = None) -> dict[str, float]:
-    """``{"zeta", "mu_bearing", "mu_no_bearing"}`` → identified value, for one campaign.
-
-    Rows of another campaign (when ``campaign`` is given and the row names one), rows without a
-    finite value and other parameters are ignored.
-
-    Parameters
-    ----------
-    identified : sequence of mapping
-        Rows of ``identified.csv`` / ``identified_parameters.csv``.
-    campaign : str, optional
-        Keep only the rows of this campaign.
-    """
-    out: dict[str, float] = {}
-    for r in identified:
-        if campaign is not None and r.get("campaign") not in (None, "", campaign):
-            continue
-        name = r.get("parameter")
-        value = csv_number(r, "value")
-        if name in IDENTIFIABLE and value is not None:
-            out[str(name)] = value
-    return out
-
-
-def _parameters(curve: str, bearing: bool, ident: Mapping[str, float]) -> dict[str, float]:
-    if curve == "configured":
-        return {}
-    out: dict[str, float] = {}
-    if "zeta" in ident:
-        out["zeta"] = ident["zeta"]
-    mu = ident.get("mu_bearing" if bearing else "mu_no_bearing")
-    if mu is not None:
-        out["mu"] = mu
-    return out
 
 
 def _evaluate(rotor: Rotor, kw: Mapping[str, Any], cache: ModelCache) -> dict[str, Any]:
@@ -184,8 +146,10 @@ def model_curves(rotor: Rotor, test_points: Sequence[Mapping[str, Any]], facilit
         raise InputError(f"n_points must be between 2 and 1000 (got {n_points})")
     if facility not in ENVIRONMENT:
         raise InputError(f"facility must be one of {', '.join(ENVIRONMENT)} (got {facility!r})")
-    ident = identified_overrides(identified, campaign)
-    curves = ["configured"] + (["identified"] if ident else [])
+    identified_model, values = identified_rotor(rotor, identified, campaign)
+    models = {"configured": rotor}
+    if values:
+        models["identified"] = identified_model
     groups: dict[str, list[Mapping[str, Any]]] = {}
     for r in test_points:
         if (r.get("test") or "response") != "response" or (r.get("status") or "ok") != "ok":
@@ -206,27 +170,25 @@ def model_curves(rotor: Rotor, test_points: Sequence[Mapping[str, Any]], facilit
         values = [v for r in rows if (v := _measured(r, swept)) is not None]
         grid = np.linspace(min(values), max(values), int(n_points)) if len(values) >= 2 \
             and max(values) > min(values) else np.array([])
-        for curve in curves:
+        for curve, model in models.items():
             cache = ModelCache()
-            params = _parameters(curve, bearing, ident)
             for x in grid:
-                kw = {**common, swept: float(x), **params}
-                rec = {"series": series, "curve": curve, "kind": "sweep", "swept": swept,
-                       **{k: v for k, v in kw.items() if k not in ("mu", "zeta")}}
-                rec.update(_evaluate(rotor, kw, cache))
+                kw = {**common, swept: float(x)}
+                rec = {"series": series, "curve": curve, "kind": "sweep", "swept": swept, **kw}
+                rec.update(_evaluate(model, kw, cache))
                 out.append(rec)
             for r in rows:
                 rec = {"series": series, "curve": curve, "kind": "test_point",
                        "run_id": r.get("run_id"), "swept": swept}
                 try:
-                    kw = {**conditions(r, facility), **params}
+                    kw = conditions(r, facility)
                 except InputError as exc:
                     rec["error"] = str(exc)
                     out.append(rec)
                     continue
                 kw.setdefault("bearing", bearing)
-                rec.update({k: v for k, v in kw.items() if k not in ("mu", "zeta")})
-                rec.update(_evaluate(rotor, kw, cache))
+                rec.update(kw)
+                rec.update(_evaluate(model, kw, cache))
                 out.append(rec)
     for rec in out:
         rpm, hz = rec.get("rpm"), rec.get("excitation_hz")
@@ -278,5 +240,5 @@ def write_model_curves(campaign_dir: str | Path, test_points_csv: str | Path,
     return len(rows)
 
 
-__all__ = ["COLUMNS", "N_POINTS", "identified_overrides", "model_curves", "swept_variable",
+__all__ = ["COLUMNS", "N_POINTS", "model_curves", "swept_variable",
            "write_model_curves"]

@@ -37,6 +37,7 @@ from smartrotor.errors import ConfigError, InputError, SmartrotorError
 from smartrotor.fileio import read_csv, sha256_of, write_csv
 from smartrotor.physics.model import ModelCache, predict
 from smartrotor.pipeline.campaigns import rotor_file
+from smartrotor.pipeline.identified import identified_rotor
 from smartrotor.pipeline.points import conditions
 from smartrotor.records.campaign import CampaignConfig, load_campaign
 
@@ -180,8 +181,6 @@ def identified_model(rotor: Rotor, identified_csv: str | Path | None) -> tuple[R
     None without an ``identified.csv`` (or when it does not exist).  Parameters the campaign did
     not identify keep their configured values, which the text says.
     """
-    from smartrotor.pipeline.identify import identified_rotor  # identify imports this module
-
     if identified_csv is None or not Path(identified_csv).is_file():
         return None
     rows = read_csv(identified_csv)

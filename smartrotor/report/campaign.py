@@ -30,8 +30,16 @@ import numpy as np
 from smartrotor._version import __version__
 from smartrotor.errors import SmartrotorError
 from smartrotor.fileio import atomic_write, atomic_write_text, csv_number, read_csv, sha256_of
+from smartrotor.pipeline.identified import identified_values
 from smartrotor.report import figures as fg
-from smartrotor.report.html import data_uri, environment, generated_time, identified_view
+from smartrotor.report.html import (
+    SYMBOLS,
+    data_uri,
+    environment,
+    format_number,
+    generated_time,
+    identified_view,
+)
 from smartrotor.units import yes_no
 
 
@@ -140,9 +148,14 @@ def _curves(rows: Sequence[Mapping[str, Any]]) -> dict[str, dict[str, Any]]:
     out: dict[str, dict[str, Any]] = {}
     for r in rows:
         s = out.setdefault(r.get("series") or "", {"swept": r.get("swept"), "sweep": {},
-                                                   "points": {}})
+                                                   "points": {}, "conditions": None,
+                                                   "errors": {}})
         values = {k: csv_number(r, k) for k in keys}
         if r.get("kind") == "sweep":
+            if s["conditions"] is None:
+                s["conditions"] = _curve_conditions(r)
+            if r.get("error"):
+                s["errors"].setdefault(r.get("curve"), set()).add(str(r.get("error")))
             x = csv_number(r, str(r.get("swept")))
             if x is not None:
                 s["sweep"].setdefault(r.get("curve"), []).append((x, values, r.get("rpm")))
@@ -162,6 +175,48 @@ def _curves(rows: Sequence[Mapping[str, Any]]) -> dict[str, dict[str, Any]]:
         s["rpm_fixed"] = float(np.median(rpms)) if rpms and s["swept"] == "excitation_hz" \
             else None
     return out
+
+
+def _curve_conditions(row: Mapping[str, Any]) -> str:
+    """Return the fixed conditions of a series' model curve as text (from a sweep row)."""
+    parts = []
+    for key, fmt in (("voltage_rms", "{:.4g} V rms"), ("ac_bias", "ac bias {:.3g}"),
+                     ("collective_deg", "collective {:.3g}°")):
+        v = csv_number(row, key)
+        if v is not None:
+            parts.append(fmt.format(v))
+    bearing = yes_no(row.get("bearing"))
+    if bearing is not None:
+        parts.append("thrust bearing" if bearing else "no thrust bearing")
+    if row.get("environment"):
+        parts.append(str(row.get("environment")))
+    return ", ".join(parts)
+
+
+def _drawn(curve: Mapping[str, Any] | None) -> bool:
+    """Whether a parsed model curve has a finite value to draw."""
+    return curve is not None and any(np.isfinite(v).any() for k, v in curve.items() if k != "x")
+
+
+def _curve_note(info: Mapping[str, Any] | None) -> str:
+    """Return what a series figure's caption says of its model curves (conditions, or why none).
+
+    Parameters
+    ----------
+    info : mapping or None
+        The series' entry of the parsed ``model_curves.csv`` (None: the table has no row).
+    """
+    if not info:
+        return ""
+    drawn = [c for c, a in info["curves"].items() if _drawn(a)]
+    text = f"Model curves at {info['conditions']}." if info.get("conditions") else ""
+    for curve in ("configured", "identified"):
+        errors = sorted(info["errors"].get(curve, ()))
+        if curve in info["sweep"] and curve not in drawn and errors:
+            more = f" (and {len(errors) - 1} other reasons)" if len(errors) > 1 else ""
+            text += f" No {curve} model curve: the model refused every condition: " \
+                    f"{errors[0]}{more}."
+    return text.strip()
 
 
 def _swept(rows: Sequence[Mapping[str, Any]]) -> str:
@@ -211,6 +266,7 @@ def _series_plots(test_points: Sequence[Mapping[str, Any]],
                              for r in rows]))
             if swept == "excitation_hz" else None)
         plots.append(fg.SeriesPlot(title=f"{name}: {series or '(no series)'}", swept=swept,
+                                   series=series,
                                    rpm_fixed=rpm_fixed,
                                    curves=info["curves"] if info else {}, points=points,
                                    quantities=quantities))
@@ -326,20 +382,30 @@ def write_campaign_page(processed: str | Path, html_path: str | Path,
     for r in rows:
         r["flag_list"] = _flags(summaries.get(str(r["run_id"])), r["flags"])
 
-    idents = [identified_view(dict(r)) for r in identified
-              if r.get("campaign") in (name, folder.name)]
+    own = [r for r in identified if r.get("campaign") in (name, folder.name)]
+    idents = [identified_view(dict(r)) for r in own]
+    # the row of each parameter that the identified model uses (the dashed curves, the
+    # identified columns of predictions.csv): one rule, smartrotor.pipeline.identified
+    used = identified_values(own)
+    for v in idents:
+        u = used.get(v["parameter"])
+        v["used"] = u is not None and u["method"] == v["method"]
+    model_uses = [{"symbol": SYMBOLS.get(k, (k, ""))[0], "value": format_number(u["value"]),
+                   "method": u["method"]} for k, u in used.items()]
     contributions = _contributions(read_csv(folder / "identification_points.csv"))
     configured = _configured_parameters(info["rotor_file"])
     for v in idents:
         v["configured"] = configured.get(v["parameter"])
 
     series = []
-    for i, plot in enumerate(_series_plots(test_points, predictions, _curves(curve_rows), name)):
+    curve_info = _curves(curve_rows)
+    for i, plot in enumerate(_series_plots(test_points, predictions, curve_info, name)):
         src = figs.add(f"series-{i + 1}.svg", fg.series_figure(plot))
         series.append({"title": plot.title.split(": ", 1)[-1], "src": src, "n": len(plot.points),
                        "swept": fg.X_LABEL[plot.swept], "id": f"series-{i + 1}",
-                       "has_identified": "identified" in plot.curves,
+                       "has_identified": _drawn(plot.curves.get("identified")),
                        "has_curves": bool(plot.curves),
+                       "note": _curve_note(curve_info.get(plot.series)),
                        "quantities": [q[1] for q in plot.quantities]})
 
     ringdowns = _ringdown_rows(ringdown_csv)
@@ -422,7 +488,8 @@ def write_campaign_page(processed: str | Path, html_path: str | Path,
         version=__version__,
         generated=generated_time(),
         name=name, info=info, rows=rows, series=series, ringdowns=ringdowns, spectra=spectra,
-        identified=idents, contributions=contributions, failed=failed, records=records,
+        identified=idents, model_uses=model_uses, contributions=contributions, failed=failed,
+        records=records,
         outputs=outputs,
         rotor=rotor, rotor_sha256=rotor_sha,
         rotor_file=Path(rotor_file).name if rotor_file is not None else "",

@@ -111,6 +111,8 @@ class SeriesPlot:
         ``{"configured": {key: value}, "identified": {...}}`` at the point's own conditions.
     quantities : list of tuple
         The rows of :data:`QUANTITIES` measured in this series.
+    series : str
+        The run sheet's series name.
     """
 
     title: str
@@ -119,14 +121,19 @@ class SeriesPlot:
     curves: dict[str, dict[str, np.ndarray]] = field(default_factory=dict)
     points: list[dict[str, Any]] = field(default_factory=list)
     quantities: list[tuple] = field(default_factory=list)
+    series: str = ""
 
 
 def _residual(kind: str, meas: float, model: float) -> float:
+    """Return the error of the model at a point: ``model - test`` [deg] or [% of test].
+
+    The same definition as the test-point table and ``identification_points.csv``.
+    """
     if kind == "phase":
-        return float(wrap_deg(meas - model))
-    if abs(model) <= 1e-6 * max(abs(meas), 1e-300):   # no model value to be relative to
+        return float(wrap_deg(model - meas))
+    if abs(meas) <= 1e-6 * max(abs(model), 1e-300):   # no test value to be relative to
         return float("nan")
-    return 100.0 * (meas - model) / model
+    return 100.0 * (model - meas) / meas
 
 
 def series_figure(plot: SeriesPlot) -> bytes:
@@ -183,7 +190,7 @@ def series_figure(plot: SeriesPlot) -> bytes:
                 if s is None or not np.isfinite(res[-1]):
                     err.append(np.nan)
                 else:
-                    err.append(2 * s if kind == "phase" else 200.0 * s / abs(model))
+                    err.append(2 * s if kind == "phase" else 200.0 * s / abs(meas))
             if np.isfinite(res).any():   # the two models side by side at each point
                 dx = 0.006 * span * (-1 if name == "configured" else 1)
                 axr.errorbar(xs + dx, res, yerr=np.nan_to_num(np.asarray(err), nan=0.0), fmt="o",
@@ -207,10 +214,11 @@ def series_figure(plot: SeriesPlot) -> bytes:
         ax.grid(alpha=0.3)
         ax.tick_params(labelbottom=False)
         if not axr.lines and not axr.collections:
-            axr.text(0.5, 0.5, "model ≈ 0 here: no relative residual", ha="center",
+            axr.text(0.5, 0.5, "test ≈ 0 here: no relative error", ha="center",
                      va="center", transform=axr.transAxes, fontsize=8, color="#666")
         axr.axhline(0.0, color="#888", lw=0.8)
-        axr.set_ylabel("test − model\n[%]" if kind == "amplitude" else "test − model\n[deg]")
+        axr.set_ylabel("model − test\n[% of test]" if kind == "amplitude"
+                       else "model − test\n[deg]")
         axr.set_xlabel(X_LABEL[plot.swept])
         axr.grid(alpha=0.3)
         if plot.swept == "excitation_hz" and plot.rpm_fixed and plot.rpm_fixed > 0:

@@ -1,9 +1,10 @@
 """Model curves along each test series (smartrotor.pipeline.curves).
 
-References: :func:`smartrotor.predict` called directly at the same conditions (with the ``mu=`` /
-``zeta=`` overrides the identified curve must use, μ chosen by the bearing), and
+References: :func:`smartrotor.predict` called directly at the same conditions (with the
+identified ``mu=`` / ``zeta=`` the identified curve must use, μ chosen by the bearing), and
 ``predictions.csv`` written by :func:`smartrotor.pipeline.predictions.predict_campaign` for the
-configured model at the test points.
+configured and the identified model at the test points (the same rule picks the identified
+values: docs/identification.md).
 """
 
 import csv
@@ -14,7 +15,6 @@ import smartrotor
 from smartrotor.errors import InputError
 from smartrotor.fileio import read_csv
 from smartrotor.pipeline.curves import (
-    identified_overrides,
     model_curves,
     swept_variable,
     write_model_curves,
@@ -44,10 +44,21 @@ def _points():
     return rows
 
 
-IDENT = [{"campaign": "vac", "parameter": "zeta", "value": "0.15"},
-         {"campaign": "vac", "parameter": "mu_bearing", "value": "0.2"},
-         {"campaign": "vac", "parameter": "mu_no_bearing", "value": "0.4"},
-         {"campaign": "other", "parameter": "zeta", "value": "0.9"},
+def _row(campaign, parameter, value, lo, hi, method, status="ok", identifiable="true"):
+    return {"campaign": campaign, "parameter": parameter, "value": value, "ci_low": lo,
+            "ci_high": hi, "method": method, "status": status, "identifiable": identifiable}
+
+
+IDENT = [_row("vac", "zeta", "0.15", "0.14", "0.16", "bench_ringdown_moving_block"),
+         # a wider interval: not the one used, although it comes last
+         _row("vac", "zeta", "0.17", "0.12", "0.22", "loaded_ringdown_coulomb"),
+         _row("vac", "mu_bearing", "0.2", "0.19", "0.21", "forced_response_profile"),
+         _row("vac", "mu_bearing", "0.9", "0.89", "0.91", "loaded_ringdown_coulomb",
+              status="at_bound"),
+         _row("vac", "mu_no_bearing", "0.4", "0.35", "0.45", "forced_response_profile"),
+         _row("vac", "mu_no_bearing", "0.8", "0.79", "0.81", "loaded_ringdown_coulomb",
+              identifiable="false"),
+         _row("other", "zeta", "0.9", "0.89", "0.91", "bench_ringdown_moving_block"),
          {"campaign": "vac", "parameter": "", "value": "", "method": "failed: x"}]
 
 
@@ -57,9 +68,11 @@ def curves():
     return model_curves(rotor, _points(), "vacuum_chamber", IDENT, "vac", n_points=4)
 
 
-def test_overrides_of_this_campaign_only():
-    assert identified_overrides(IDENT, "vac") == {"zeta": 0.15, "mu_bearing": 0.2,
-                                                  "mu_no_bearing": 0.4}
+def test_the_identified_curve_uses_the_rows_the_predictions_use(curves):
+    """Of this campaign, ok and identifiable, the narrowest interval (not the last row)."""
+    ident = [r for r in curves if r["curve"] == "identified"]
+    assert {(r["bearing"], r["mu"], r["zeta"]) for r in ident} == {(True, 0.2, 0.15),
+                                                                   (False, 0.4, 0.15)}
 
 
 def test_swept_variable():
@@ -80,7 +93,7 @@ def test_grid_spans_the_measured_range(curves):
 
 @pytest.mark.parametrize("series, bearing, mu", [("rpm-10Hz-bearing", True, 0.2),
                                                  ("rpm-10Hz-free", False, 0.4)])
-def test_identified_curve_is_predict_with_the_identified_overrides(curves, series, bearing, mu):
+def test_identified_curve_is_predict_with_the_identified_values(curves, series, bearing, mu):
     rows = [r for r in curves if r["series"] == series and r["kind"] == "sweep"]
     ident = [r for r in rows if r["curve"] == "identified"]
     conf = [r for r in rows if r["curve"] == "configured"]
@@ -126,3 +139,26 @@ def test_configured_test_points_equal_predictions_csv(tmp_path):
 def test_point_count_is_checked():
     with pytest.raises(InputError, match="n_points"):
         model_curves(smartrotor.load_rotor("mach"), _points(), "vacuum_chamber", n_points=1)
+
+
+def test_identified_test_points_equal_the_identified_columns_of_predictions_csv(tmp_path):
+    raw = tmp_path / "raw" / "vac"
+    raw.mkdir(parents=True)
+    (raw / "campaign.yaml").write_text(CAMPAIGN_YAML)
+    tp, ident = tmp_path / "test_points.csv", tmp_path / "identified.csv"
+    for path, rows in ((tp, _points()), (ident, [r for r in IDENT if r["campaign"] == "vac"])):
+        with open(path, "w", newline="") as handle:
+            w = csv.DictWriter(handle, fieldnames=list(rows[0]))
+            w.writeheader()
+            w.writerows(rows)
+    predict_campaign(raw, tp, tmp_path / "predictions.csv", identified=ident)
+    write_model_curves(raw, tp, ident, tmp_path / "model_curves.csv", n_points=2)
+    pred = {r["run_id"]: r for r in read_csv(tmp_path / "predictions.csv")}
+    points = [r for r in read_csv(tmp_path / "model_curves.csv")
+              if r["kind"] == "test_point" and r["curve"] == "identified"]
+    assert len(points) == 6
+    for r in points:
+        p = pred[r["run_id"]]
+        assert float(r["flap_amplitude_deg"]) == pytest.approx(
+            float(p["flap_amplitude_identified_deg"]), rel=1e-9)
+        assert float(r["mu"]) == pytest.approx(float(p["mu_identified"]), rel=1e-12)

@@ -103,7 +103,7 @@ def test_rig_page_shows_everything(built_report):
     assert 'id="synthetic"' in text and "Synthetic data" in text
     svg = (root / "reports" / "figures" / "rig-small" / "series-1.svg").read_text()
     assert "model, configured parameters" in svg and "model, identified parameters" in svg
-    assert "per rev at 900 rpm" in svg and "test − model" in svg
+    assert "per rev at 900 rpm" in svg and "model − test" in svg
     # ring-down detail and the zeta table from ringdowns.csv
     rd = (root / "reports" / "figures" / "rig-small" / "ringdown-1.svg").read_text()
     assert "drive cut detected" in rd and "blocks fitted" in rd and "noise limit" in rd
@@ -169,3 +169,67 @@ def test_records_of_rows_no_longer_in_the_run_sheet_are_not_listed(tmp_path):
     text = page.read_text(encoding="utf8")
     assert "r0-raw.csv" in text and "7.7.7" in text
     assert "gone" not in text and "9.9.9" not in text
+
+
+def test_figure_residual_is_the_tables_model_error():
+    """One definition on the page: (model − test) / test [%], model − test [deg]."""
+    from smartrotor.report.figures import _residual
+
+    row = correlation_rows([{"run_id": "a", "flap_amplitude_deg": "4.0", "status": "ok"}],
+                           [{"run_id": "a", "flap_amplitude_deg": "5.0"}])[0]
+    assert _residual("amplitude", 4.0, 5.0) == pytest.approx(row["flap_err_pct"]) == 25.0
+    assert _residual("phase", -10.0, -15.0) == pytest.approx(-5.0)
+    assert _residual("phase", 175.0, -175.0) == pytest.approx(10.0)     # wrapped
+
+
+def _demo_campaign(tmp_path, curve_error=""):
+    processed = tmp_path / "processed" / "demo"
+    processed.mkdir(parents=True)
+    tp, pr, curves = [], [], []
+    for i, hz in enumerate((10, 20, 30)):
+        tp.append({"run_id": f"r{i}", "series": "f-sweep", "rpm": 0, "excitation_hz": hz,
+                   "voltage_rms": 60, "flap_amplitude_deg": 5 + i, "flap_phase_deg": -10,
+                   "status": "ok", "quality_flags": ""})
+        pr.append({"run_id": f"r{i}", "flap_amplitude_deg": 5.1 + i, "flap_phase_deg": -11,
+                   "converged": "true", "stable": "true", "error": ""})
+    for curve in ("configured", "identified"):
+        for hz in (10, 20, 30):
+            curves.append({"series": "f-sweep", "curve": curve, "kind": "sweep",
+                           "swept": "excitation_hz", "rpm": 0, "excitation_hz": hz,
+                           "voltage_rms": 60, "ac_bias": 1, "collective_deg": 0,
+                           "bearing": "false", "environment": "vacuum",
+                           "flap_amplitude_deg": "" if curve_error else 5 + hz / 10,
+                           "error": curve_error})
+    _write(processed / "test_points.csv", tp)
+    _write(processed / "predictions.csv", pr)
+    _write(processed / "model_curves.csv", curves)
+    return processed
+
+
+def test_page_marks_the_identified_rows_the_model_uses(tmp_path):
+    """Reference: smartrotor.pipeline.identified (ok, identifiable, narrowest interval)."""
+    processed = _demo_campaign(tmp_path)
+    rows = [{"campaign": "demo", "parameter": "zeta", "value": 0.21, "ci_low": 0.15,
+             "ci_high": 0.27, "method": "loaded_ringdown_coulomb", "n": 2, "status": "ok",
+             "identifiable": "true"},
+            {"campaign": "demo", "parameter": "zeta", "value": 0.1978, "ci_low": 0.192,
+             "ci_high": 0.2035, "method": "bench_ringdown_moving_block", "n": 3,
+             "status": "ok", "identifiable": "true"}]
+    page = tmp_path / "reports" / "demo.html"
+    write_campaign_page(processed, page, rows)
+    text = page.read_text(encoding="utf8")
+    used = re.findall(r'<tr class="used">(.*?)</tr>', text, re.S)
+    assert len(used) == 1 and "bench_ringdown_moving_block" in used[0]
+    assert "uses\n&zeta; = 0.1978 (bench_ringdown_moving_block)" in text
+    assert "Model curves at 60 V rms, ac bias 1, collective 0°, no thrust bearing, vacuum." \
+        in text
+
+
+def test_a_series_whose_model_curve_was_refused_says_why(tmp_path):
+    processed = _demo_campaign(tmp_path, curve_error="voltage beyond the depoling limit")
+    page = tmp_path / "reports" / "demo.html"
+    write_campaign_page(processed, page, [])
+    text = page.read_text(encoding="utf8")
+    assert ("No configured model curve: the model refused every condition: voltage beyond "
+            "the depoling limit.") in text
+    assert "(dashed)" not in text                  # nothing identified: no dashed curve named

@@ -36,11 +36,10 @@ Modules: :mod:`~smartrotor.pipeline.identify.forced` (μ from forced responses),
 rotor) and :mod:`~smartrotor.pipeline.identify.tables` (columns and names of the outputs).
 """
 
+from smartrotor.pipeline.identified import identified_rotor, identified_values
 from smartrotor.pipeline.identify.campaign import (
     failed_row,
     gather_identified,
-    identified_rotor,
-    identified_values,
     identify_all,
     identify_campaign,
     write_identified,

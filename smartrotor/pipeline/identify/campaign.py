@@ -16,10 +16,11 @@ from typing import Any
 
 from scipy import special
 
-from smartrotor.config import Rotor, load_rotor
+from smartrotor.config import load_rotor
 from smartrotor.errors import ConfigError, InputError, SmartrotorError
-from smartrotor.fileio import atomic_write_text, csv_number, read_csv, write_csv
+from smartrotor.fileio import atomic_write_text, read_csv, write_csv
 from smartrotor.pipeline.campaigns import rotor_file, rotor_problems
+from smartrotor.pipeline.identified import MODEL_KEYS, identified_values
 from smartrotor.pipeline.identify.forced import MU_RANGE, SENSITIVITY_THRESHOLD, MuFit, fit_groups
 from smartrotor.pipeline.identify.loaded import identify_loaded_ringdowns
 from smartrotor.pipeline.identify.ringdown import identify_zeta
@@ -33,7 +34,6 @@ from smartrotor.pipeline.identify.tables import (
     point_row,
 )
 from smartrotor.records.campaign import load_campaign
-from smartrotor.units import yes_no
 from smartrotor.yamlload import safe_loader
 
 
@@ -192,58 +192,6 @@ def write_identified(rows: Sequence[Mapping[str, Any]], path: str | Path) -> Pat
     return write_csv(path, COLUMNS, rows)
 
 
-_KEYS = {"zeta": "damping.actuator_modal_damping", "mu_no_bearing": "friction.mu_no_bearing",
-         "mu_bearing": "friction.mu_bearing"}
-
-
-def identified_values(rows: Iterable[Mapping[str, Any]]) -> dict[str, dict[str, Any]]:
-    """Return the identified value of each parameter the model uses (rows of ``identified.csv``).
-
-    Per parameter, of the rows that are ``ok`` and identifiable, the one with the narrowest
-    95 % interval (e.g. μ from the forced responses or from the loaded ring-downs, ζ from the
-    bench or the loaded ring-downs).
-
-    Returns
-    -------
-    dict
-        ``parameter -> row`` (value, interval and method as numbers and text).
-    """
-    table: dict[tuple[str, str], Mapping[str, Any]] = {}
-    for r in rows:
-        ok = str(r.get("status")) == "ok" and yes_no(r.get("identifiable")) is True
-        if ok and csv_number(r, "value") is not None:
-            table[(str(r.get("parameter")), str(r.get("method")))] = r
-    out = {}
-    for parameter in _KEYS:
-        found = [r for (p, _), r in table.items() if p == parameter]
-        if not found:
-            continue
-
-        def width(r: Mapping[str, Any]) -> float:
-            lo_, hi_ = csv_number(r, "ci_low"), csv_number(r, "ci_high")
-            return hi_ - lo_ if lo_ is not None and hi_ is not None else math.inf
-
-        r = min(found, key=width)
-        out[parameter] = {"value": csv_number(r, "value"), "ci_low": csv_number(r, "ci_low"),
-                          "ci_high": csv_number(r, "ci_high"), "method": str(r.get("method")),
-                          "campaign": r.get("campaign")}
-    return out
-
-
-def identified_rotor(rotor: Rotor, rows: Iterable[Mapping[str, Any]]) -> tuple[Rotor, dict]:
-    """Return the rotor with the identified ζ and μ (the others as configured).
-
-    Returns
-    -------
-    rotor : Rotor
-    values : dict
-        :func:`identified_values` (empty: nothing identified, ``rotor`` unchanged).
-    """
-    values = identified_values(rows)
-    changes = {_KEYS[k]: v["value"] for k, v in values.items()}
-    return (rotor.with_values(**changes) if changes else rotor), values
-
-
 def write_identified_rotor(rotor_path: str | Path, rows: Iterable[Mapping[str, Any]],
                            out: str | Path, campaign: str,
                            date: _dt.date | None = None) -> Path:
@@ -267,7 +215,7 @@ def write_identified_rotor(rotor_path: str | Path, rows: Iterable[Mapping[str, A
     date = date or _dt.date.today()
     data = yaml.load(Path(rotor_path).read_text(encoding="utf8"), Loader=safe_loader())
     for parameter, v in values.items():
-        section, key = _KEYS[parameter].split(".")
+        section, key = MODEL_KEYS[parameter].split(".")
         data[section][key] = {
             "value": float(f"{v['value']:.6g}"), "unit": "", "source": "identified",
             "note": (f"identified from campaign {campaign} on {date.isoformat()} "
