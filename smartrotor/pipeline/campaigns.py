@@ -242,7 +242,7 @@ def _campaign_entry(folder: Path) -> CampaignEntry:
     warnings = [p for p in problems if not p.fatal]
     if fatal or config is None:
         return CampaignEntry(name, folder, False, tuple(fatal + warnings), {}, config)
-    repeated = {line for line, _, _ in repeated_rows(lines)}
+    repeated = {line for line, _, _ in repeated_rows(lines, folder)}
     runs: dict[str, dict[str, Any]] = {}
     for line, row in lines:
         run_id = row.get("run_id")

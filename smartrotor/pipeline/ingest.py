@@ -25,10 +25,10 @@ from smartrotor.records.campaign import (
     CampaignConfig,
     list_runs,
     load_campaign,
+    name_problem,
     read_runsheet_lines,
     repeated_rows,
     resolve_record_file,
-    valid_name,
     validate_row,
 )
 from smartrotor.records.record import Record
@@ -528,7 +528,7 @@ def aggregate_campaign(
     folder = Path(campaign_dir)
     lines = read_runsheet_lines(folder / RUNSHEET_FILE) \
         if (folder / RUNSHEET_FILE).is_file() else []
-    repeated = {i: (key, message) for i, key, message in repeated_rows(lines)}
+    repeated = {i: (key, message) for i, key, message in repeated_rows(lines, folder)}
     tp, rd = [], []
     for i, row in lines:
         run_id = str(row.get("run_id") or "")
@@ -539,9 +539,11 @@ def aggregate_campaign(
         if i in repeated:   # a later row of a run id or record file: never another's numbers
             key, message = repeated[i]
             bad = (f"duplicate_{key}", message)
-        elif not valid_name(run_id):
-            bad = ("bad_run_id", f"run_id {run_id!r} is empty or not usable (letters, digits, "
-                   "'.', '_', '-')")
+        elif not run_id:
+            bad = ("bad_run_id", "run_id is empty")
+        elif (why := name_problem(run_id)) is not None:
+            shown = run_id if len(run_id) <= 40 else run_id[:40] + "..."
+            bad = ("bad_run_id", f"run_id {shown!r} is not usable: {why}")
         if bad is not None:
             out["status"] = "failed"
             out["error"] = f"{folder / RUNSHEET_FILE} line {i}: {bad[1]}"

@@ -48,6 +48,10 @@ KEEP_LOGS = 10
 _STATS = re.compile(r"^(\w+)\s+(\d+)$")
 _DONE = re.compile(r"Finished jobid: \d+ \(Rule: (\w+)\)")
 _ERROR = re.compile(r"^Error in rule (\w+):")
+#: Snakemake's own exceptions while planning the jobs (``PeriodicWildcardError in rule x in
+#: file ...``, ``MissingInputException in rule ...``): the jobs concerned never run, and with
+#: ``--keep-going`` Snakemake may still exit 0
+_PLANNING = re.compile(r"^(\w+(?:Error|Exception)) in (?:rule (\w+)|file|line)")
 
 
 def _snakemake() -> str:
@@ -162,6 +166,9 @@ class Progress:
         m = _ERROR.match(text)
         if m:
             self.errors.append(m.group(1))
+        m = _PLANNING.match(text)
+        if m:
+            self.errors.append(f"{m.group(2) or 'the workflow'} ({m.group(1)})")
 
     def _finished(self, rule: str) -> None:
         if rule not in _LABEL:
@@ -253,9 +260,11 @@ def main(argv: Sequence[str] | None = None) -> int:
             print("\nsmartrotor: interrupted; run `make run` again to finish (it resumes)")
             return 130
     progress.close()
-    if progress.nothing_to_do:
+    if progress.nothing_to_do and not progress.errors:
         print("  up to date: nothing to do")
     text, any_failed = run_summary(layout, names, str(log_path))
+    if code == 0 and progress.errors:
+        code = 1            # a job that could not even be planned: not "up to date"
     if code != 0:
         print("smartrotor: the run stopped on an internal error (below): the outputs that the "
               "failed jobs and those after them would have made are from an earlier run; do "

@@ -88,9 +88,34 @@ class Problem:
                 "fatal": self.fatal}
 
 
+#: longest campaign name or run id (a record's outputs are ``<run_id>.h5`` and ``.json``: well
+#: within the 255-byte file-name limit of common file systems)
+MAX_NAME = 100
+#: a name ending in a part repeated 20 times or more: Snakemake takes such a wildcard value for
+#: an infinite recursion and refuses to plan the job (``PeriodicWildcardError``)
+_PERIODIC = re.compile(r"(.+?)\1{19,}$")
+
+
+def name_problem(name: str) -> str | None:
+    """Return why ``name`` cannot be a campaign folder name or run id (None: it can).
+
+    Letters, digits, ``.``, ``_``, ``-`` (:data:`NAME_PATTERN`), at most :data:`MAX_NAME`
+    characters, and not ending in a part repeated 20 times or more (``run-000...0`` with twenty
+    zeros), which the workflow engine cannot plan a job for.
+    """
+    if not _NAME.match(name):
+        return "letters, digits, '.', '_', '-' only, starting with a letter or digit"
+    if len(name) > MAX_NAME:
+        return f"at most {MAX_NAME} characters (it has {len(name)})"
+    if _PERIODIC.search(name):
+        return ("it ends in a part repeated 20 times or more, which the workflow engine "
+                "(Snakemake) takes for an infinite recursion")
+    return None
+
+
 def valid_name(name: str) -> bool:
-    """Tell whether ``name`` is a usable campaign folder name or run id (:data:`NAME_PATTERN`)."""
-    return bool(_NAME.match(name))
+    """Tell whether ``name`` is a usable campaign folder name or run id (:func:`name_problem`)."""
+    return name_problem(name) is None
 
 
 def folder_name_problems(folder: str | Path) -> list[Problem]:
@@ -103,9 +128,8 @@ def folder_name_problems(folder: str | Path) -> list[Problem]:
     name = folder.name
     if name in RESERVED:
         why = f"folder name {name!r} is reserved (the pipeline's own files use it)"
-    elif not valid_name(name):
-        why = (f"folder name {name!r} is not usable: letters, digits, '.', '_', '-' only, "
-               "starting with a letter or digit (rename the folder)")
+    elif (problem := name_problem(name)) is not None:
+        why = f"folder name {name!r} is not usable: {problem} (rename the folder)"
     else:
         return []
     return [Problem(str(folder), None, None, why)]
@@ -595,6 +619,10 @@ def row_problems(row: dict[str, Any], file: str, line: int | None = None) -> lis
         problems.append(Problem(file, line, None, f"{cells} cell(s) more than the header has "
                                 "columns (ignored; a comma in a cell needs quotes)",
                                 fatal=False))
+    run_id = row.get("run_id")
+    if isinstance(run_id, str) and _NAME.match(run_id) and (why := name_problem(run_id)):
+        problems.append(Problem(file, line, "run_id", f"run_id {run_id[:40]!r}"
+                                f"{'...' if len(run_id) > 40 else ''} is not usable: {why}"))
     extra = [k for k in row if k is not None and k not in RUNSHEET_COLUMNS]
     for key in extra:
         problems.append(Problem(file, line, key, "unknown run-sheet column (ignored)",
@@ -658,29 +686,40 @@ def runsheet_problems(folder: str | Path) -> tuple[list[tuple[int, dict[str, Any
                 resolve_record_file(folder, row["file"])
             except ConfigError as exc:
                 problems.append(Problem(where, i, "file", str(exc)))
-    for i, key, message in repeated_rows(lines):
+    for i, key, message in repeated_rows(lines, folder):
         problems.append(Problem(where, i, key, message))
     return lines, sorted(problems, key=lambda p: p.line or 0)
 
 
-def repeated_rows(lines: list[tuple[int, dict[str, Any]]]) -> list[tuple[int, str, str]]:
+def repeated_rows(lines: list[tuple[int, dict[str, Any]]],
+                  folder: str | Path | None = None) -> list[tuple[int, str, str]]:
     """Rows that repeat an earlier row's ``run_id`` or ``file``: ``(line, column, message)``.
 
     Only the first row of a run id or record file is processed; a later one is a failed row
-    (one record never stands for two test points, two records never for one run).
+    (one record never stands for two test points, two records never for one run).  Run ids
+    that differ in case only count as the same (their outputs ``<run_id>.h5`` would be one file
+    on case-insensitive file systems); with ``folder``, two names of one file (a symbolic link
+    beside its target) count as the same record.
     """
     out = []
-    ids: dict[str, int] = {}
+    ids: dict[str, tuple[int, str]] = {}
     files: dict[str, int] = {}
     for i, row in lines:
         run_id = row.get("run_id")
         if isinstance(run_id, str) and run_id:
-            if run_id in ids:
+            seen = ids.get(run_id.casefold())
+            if seen is not None:
+                same = "" if seen[1] == run_id else f" (as {seen[1]!r}: case does not count)"
                 out.append((i, "run_id", f"run_id {run_id!r} is not unique (also on line "
-                            f"{ids[run_id]})"))
+                            f"{seen[0]}{same})"))
                 continue
-            ids[run_id] = i
+            ids[run_id.casefold()] = (i, run_id)
         key = record_key(row.get("file"))
+        if key and folder is not None:
+            try:
+                key = str(resolve_record_file(folder, str(row.get("file"))).resolve())
+            except (ConfigError, OSError):
+                pass
         if key:
             if key in files:
                 out.append((i, "file", f"file {row['file']!r} is also the record of line "
@@ -724,6 +763,6 @@ def list_runs(folder: str | Path) -> dict[str, dict[str, Any]]:
     runs: dict[str, dict[str, Any]] = {}
     for row in read_runsheet_rows(path):
         run_id = str(row.get("run_id") or "")
-        if run_id and "/" not in run_id and run_id not in runs and not run_id.startswith("."):
+        if valid_name(run_id) and run_id not in runs:
             runs[run_id] = row
     return runs

@@ -275,3 +275,39 @@ def test_runsheet_line_numbers_after_a_cell_with_a_line_break(campaign):
     lines = cp.read_runsheet_lines(path)
     assert [i for i, _ in lines] == [2, 4, 5, 6, 7]
     assert lines[0][1]["notes"] == "two\nlines"
+
+
+@pytest.mark.parametrize("run_id, ok", [
+    ("run-" + "0" * 19, True), ("run-" + "0" * 20, False), ("run_" + "AB" * 20, False),
+    ("r" * 100, False), ("p" + "".join(map(str, range(52))), True),
+    ("q" + "".join(map(str, range(60))), False)])
+def test_run_ids_the_workflow_engine_cannot_plan_are_refused(campaign, run_id, ok):
+    """Reference: Snakemake's PeriodicityDetector refuses a wildcard value ending in a part
+    repeated 20 times; longer names than MAX_NAME are refused too (file-name limits)."""
+    path, header, rows = _sheet(campaign)
+    first = rows[0].split(",", 1)
+    path.write_text("\n".join([header, f"{run_id},{first[1]}", *rows[1:]]) + "\n")
+    _, problems = cp.runsheet_problems(campaign)
+    bad = [p for p in problems if p.fatal and p.key == "run_id"]
+    assert (bad == []) is ok, [str(p) for p in problems]
+    assert (run_id in cp.list_runs(campaign)) is ok
+    if not ok:
+        assert bad[0].line == 2 and "not usable" in bad[0].message
+        assert len(bad[0].message) < 300                 # a long id is shortened
+
+
+def test_run_ids_differing_in_case_and_two_names_of_one_record_are_repeats(campaign):
+    """p0.h5 and P0.h5 are one file on macOS and Windows; a link beside its target is one
+    record, which must not give two test points."""
+    path, header, rows = _sheet(campaign)
+    run0, rest0 = rows[0].split(",", 1)
+    file0 = rest0.split(",", 1)[0]
+    alias = file0.replace("records/", "records/alias-")
+    (campaign / alias).symlink_to((campaign / file0).name)
+    path.write_text("\n".join([header, *rows, f"{run0.upper()}x,{rest0}".replace(
+        file0, "records/none.csv"), f"{run0.upper()},{rest0}".replace(file0, "records/n2.csv"),
+        f"other,{rest0}".replace(file0, alias)]) + "\n")
+    lines, problems = cp.runsheet_problems(campaign)
+    repeats = cp.repeated_rows(lines, campaign)
+    assert [(i, key) for i, key, _ in repeats] == [(8, "run_id"), (9, "file")], repeats
+    assert "case does not count" in repeats[0][2] and "line 2" in repeats[1][2]
