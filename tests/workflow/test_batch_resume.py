@@ -9,7 +9,7 @@ import subprocess
 from pathlib import Path
 
 import pytest
-from workflow_project import PY, copy_project, edit, env, run
+from workflow_project import PY, copy_project, edit, env, run, small
 
 pytestmark = pytest.mark.slow
 
@@ -55,15 +55,10 @@ def _kill_when(proj: Path, marker: str, timeout: float = 600.0) -> None:
 
 def test_resume_after_sigkill_gives_a_clean_runs_tables(tmp_path):
     """Killed during ingest, resumed; then killed during identification, resumed."""
-    from smartrotor.rig.campaign import make_rig_campaign
-
     raw = tmp_path / "raw-copy"
-    responses = [dict(run_id=f"f{n}", file=f"records/f{n}.{ext}", series="freq-900rpm",
-                      rpm=900, excitation_hz=15.0 * n, voltage_rms=95)
-                 for n, ext in ((1, "tdms"), (2, "lvm"), (3, "csv"))]
-    ringdowns = [dict(run_id="rd1", file="records/rd1.csv", series="bench", voltage_rms=30,
-                      t_cut=0.2)]
-    make_rig_campaign(raw / "rig", "froude", responses, ringdowns, seed=3)
+    # three responses (TDMS, LVM, CSV) at 0 rpm and two ring-downs: every rule runs, and the
+    # model without friction keeps the five runs of the workflow cheap
+    small(raw / "rig", seed=3)
     # the campaign's own rotor file: touching it reruns the identification (and the model)
     from smartrotor.config import resolve_rotor_path
 
