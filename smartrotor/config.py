@@ -35,6 +35,7 @@ from typing import Any
 import yaml
 
 from smartrotor.errors import ConfigError, InputError
+from smartrotor.fileio import decode_text
 from smartrotor.units import to_si
 from smartrotor.yamlload import safe_loader
 
@@ -558,7 +559,9 @@ def load_rotor(name_or_path: str | os.PathLike[str] | Rotor) -> Rotor:
     path = resolve_rotor_path(name_or_path)
     file = path.name
     try:
-        text = path.read_text(encoding="utf-8")
+        # UTF-8, UTF-16 with its byte-order mark or Windows-1252, as the records and the
+        # run sheet (a rotor file saved by a Windows editor)
+        text, _ = decode_text(path.read_bytes())
     except FileNotFoundError as exc:
         raise ConfigError(f"{path}: no such rotor file") from exc
     except OSError as exc:

@@ -20,6 +20,26 @@ from typing import Any
 
 import numpy as np
 
+#: byte-order marks of UTF-16 text (little and big endian)
+UTF16_BOMS = (b"\xff\xfe", b"\xfe\xff")
+
+
+def decode_text(raw: bytes) -> tuple[str, str]:
+    """Decode the bytes of a lab or spreadsheet text file: ``(text, encoding)``.
+
+    UTF-16 when the bytes start with its byte-order mark, UTF-8 (a byte-order mark is dropped)
+    when the bytes are valid UTF-8, else Windows-1252 (bytes it leaves undefined become U+FFFD).
+    """
+    if raw.startswith(UTF16_BOMS):
+        try:
+            return raw.decode("utf-16"), "utf-16"
+        except UnicodeDecodeError:
+            pass
+    try:
+        return raw.decode("utf-8-sig"), "utf-8"
+    except UnicodeDecodeError:
+        return raw.decode("cp1252", errors="replace"), "cp1252"
+
 
 def atomic_write(path: str | os.PathLike[str], writer: Callable[[Path], None]) -> Path:
     """Call ``writer(tmp_path)`` and move the result to ``path`` atomically.

@@ -328,8 +328,13 @@ def file_stamps(paths: list[str | Path]) -> str:
 def rotor_file(campaign: CampaignConfig) -> Path:
     """File of the rotor a campaign names.
 
-    A bundled configuration (``froude``, ``mach``) or a YAML path, relative to the campaign
-    folder if it exists there.
+    A bundled configuration (``froude``, ``mach``) or a YAML file inside the campaign folder,
+    given relative to it (:func:`smartrotor.records.campaign.resolve_record_file`).
+
+    Raises
+    ------
+    ConfigError
+        If the path leaves the campaign folder (:func:`rotor_problems` fails such a campaign).
 
     Parameters
     ----------
@@ -338,9 +343,8 @@ def rotor_file(campaign: CampaignConfig) -> Path:
     spec = campaign.rotor
     if spec in BUNDLED:
         return resolve_rotor_path(spec)
-    path = Path(spec)
-    return path if path.is_absolute() or not (campaign.folder / path).exists() \
-        else campaign.folder / path
+    # spelled as the record files are (back-slashes, blanks around it), and inside the folder
+    return resolve_record_file(campaign.folder, spec, f"{campaign.folder / CAMPAIGN_FILE}: rotor")
 
 
 def rotor_problems(campaign: CampaignConfig) -> list[Problem]:

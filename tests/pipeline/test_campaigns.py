@@ -180,3 +180,28 @@ def test_a_folder_name_no_output_path_can_carry_is_summarised(campaign, tmp_path
     text, failed = run_summary(layout, [e.name for e in campaign_table(raw)])
     assert failed and "FAILED campaign with space" in text and "not usable" in text
     assert "not processed" not in text.split("FAILED campaign with space")[1]
+
+
+@pytest.mark.parametrize("spec", ["'rotors\\\\mine.yaml'", "'rotors/mine.yaml '"])
+def test_the_rotor_file_is_spelled_as_record_files_are(campaign, spec):
+    """A back-slash or a trailing blank: check said ok, the model jobs found no rotor file."""
+    (campaign / "rotors").mkdir()
+    (campaign / "rotors" / "mine.yaml").write_text(resolve_rotor_path("froude").read_text())
+    path = campaign / "campaign.yaml"
+    path.write_text(path.read_text().replace("rotor: froude", f"rotor: {spec}"))
+    assert campaign_entry(campaign).ok
+    assert rotor_file(cp.load_campaign(campaign)) == campaign / "rotors" / "mine.yaml"
+
+
+@pytest.mark.parametrize("encoding", ["utf-16", "cp1252"])
+def test_a_rotor_file_saved_by_a_windows_editor_loads(campaign, encoding):
+    """Reference: the UTF-8 file itself (check crashed with a UnicodeDecodeError)."""
+    from smartrotor.config import load_rotor
+
+    text = resolve_rotor_path("froude").read_text(encoding="utf8")
+    text = text.replace("description:", "# °C, é\ndescription:", 1)
+    (campaign / "mine.yaml").write_bytes(text.encode(encoding))
+    path = campaign / "campaign.yaml"
+    path.write_text(path.read_text().replace("rotor: froude", "rotor: mine.yaml"))
+    assert campaign_entry(campaign).ok
+    assert load_rotor(campaign / "mine.yaml").blade == load_rotor("froude").blade
