@@ -238,12 +238,17 @@ def analyse_response(
 
 def analyse_ringdown(
     ch: dict[str, np.ndarray], fs: float, row: dict[str, Any],
-    phase_reference: str | None = None,
+    phase_reference: str | None = None, t0: float = 0.0,
+    labels: dict[str, str] | None = None,
 ) -> tuple[dict[str, Any], list[qc.Flag]]:
     """Damping analysis of a free-decay record (flap in rad).
 
     The decay starts after the drive (the reference drive channel, if mapped) is cut; the run
-    sheet's ``excitation_hz`` of a ring-down is the drive frequency before the cut.
+    sheet's ``excitation_hz`` of a ring-down is the drive frequency before the cut.  With a
+    1/rev pulse mapped, the rotor speed is measured and held against the run sheet's
+    (``rpm_mismatch``; a loaded ring-down's friction moment scales with rpm²).  A bench
+    ring-down (rpm 0) whose moving-block ζ or frequency disagrees with the matrix pencil's is
+    flagged ``ringdown_not_single_mode`` (excluded from identification).
 
     Parameters
     ----------
@@ -255,16 +260,41 @@ def analyse_ringdown(
         The run-sheet row.
     phase_reference : str, optional
         Canonical drive channel whose cut starts the decay.
+    t0 : float
+        Time of the first sample [s].
+    labels : dict of str, optional
+        File channel name of each canonical channel (for messages).
 
     Returns
     -------
     results : dict
-        Frequency, ζ by moving block and by the cross-check, the fit window, the Coulomb fit.
+        Frequency, ζ by moving block and by the cross-check, the fit window, the Coulomb fit,
+        the measured rpm (with a pulse).
     flags : list of Flag
-        Quality findings (none yet).
+        Quality findings.
     """
+    from smartrotor.signal import harmonics as hm
     from smartrotor.signal.damping import ringdown
 
+    labels = labels or {}
+    flags: list[qc.Flag] = []
+    rpm = float(row.get("rpm") or 0.0)
+    measured = None
+    if "once_per_rev" in ch:
+        pulse = labels.get("once_per_rev", "once_per_rev")
+        e = hm.pulse_edges(ch["once_per_rev"], fs, t0)
+        if rpm > 0:
+            measured = hm.rotor_speed_rpm(e) if e.size >= 2 else None
+            irr = hm.pulse_irregularity(e) if e.size >= 2 else float("inf")
+            # a ring-down lasts a few revolutions: their number is not judged
+            flags += qc.check_pulse(e.size, irr, pulse, max(e.size - 1, 0), 1, rpm, measured)
+        elif e.size - 1 >= qc.DEFAULT_MIN_REVOLUTIONS \
+                and hm.pulse_irregularity(e) <= qc.PULSE_IRREGULAR_WARN:
+            flags.append(qc.Flag("rpm_mismatch", pulse,
+                                 f"run sheet rpm 0, but the 1/rev pulse shows {e.size - 1} "
+                                 f"regular revolutions at {hm.rotor_speed_rpm(e):.5g} rpm", True))
+        if any(f.fatal for f in flags):
+            return ({"measured_rpm": measured} if measured else {}), flags
     name = reference_drive(ch, phase_reference)
     drive = ch.get(name) if name else None
     r = ringdown(ch["flap"], fs, drive=drive)
@@ -286,7 +316,13 @@ def analyse_ringdown(
         "noise_deg": r.window.noise * deg,
         "warnings": r.warnings,
     }
-    return res, []
+    if measured is not None:
+        res["measured_rpm"] = measured
+    if rpm == 0 and r.cross_check is not None:
+        flags += qc.check_ringdown_cross_check(
+            r.zeta, r.cross_check.zeta, r.zeta_std_bootstrap, r.frequency_hz,
+            r.cross_check.frequency_hz, labels.get("flap", "flap"))
+    return res, flags
 
 
 def _named(exc: Exception, source: str, where: str = "") -> str:
@@ -391,10 +427,11 @@ def process_run(
         if test == "response" and float(row["rpm"]) > 0:
             required.add("once_per_rev")
         _raw, units, labels, f = map_channels(full, cfg, required)
-        if test == "ringdown":  # a ring-down needs only the flap (and the drive, if mapped)
+        if test == "ringdown":  # a ring-down needs only the flap (the drive, 1/rev if mapped)
             keep = {"flap", *DRIVES}
             f = [x for x in f if x.code != "missing_channel" or x.channel in required
                  or cfg.channel_map.get(x.channel) in keep]
+            keep.add("once_per_rev")        # measured if the record has it, never missed
             labels = {k: v for k, v in labels.items() if k in keep}
             units = {k: v for k, v in units.items() if k in keep}
         flags += f
@@ -450,7 +487,8 @@ def process_run(
                 res, f = analyse_response(data, record.sample_rate_hz, record.t0_s, row,
                                           min_revs, labels, cfg.phase_reference)
             else:
-                res, f = analyse_ringdown(data, record.sample_rate_hz, row, cfg.phase_reference)
+                res, f = analyse_ringdown(data, record.sample_rate_hz, row, cfg.phase_reference,
+                                          t0=record.t0_s, labels=labels)
         except InputError as exc:
             chan = labels.get("flap", "flap")
             raise RecordError(_named(exc, source, f"channel {chan!r} ({test})")) from exc
@@ -490,7 +528,7 @@ TEST_POINT_COLUMNS = list(RUNSHEET_COLUMNS) + [
     "quality_flags", "error",
 ]
 RINGDOWN_COLUMNS = list(RUNSHEET_COLUMNS) + [
-    "status", "usable_for_identification", "exclusion_reason", "frequency_hz",
+    "status", "usable_for_identification", "exclusion_reason", "measured_rpm", "frequency_hz",
     "zeta_moving_block", "zeta_cross_check", "cross_check_method",
     "cross_check_frequency_hz", "zeta_std_bootstrap", "zeta_group_mean", "zeta_group_std",
     "n_group", "block_length_s", "block_periods", "fit_start_s", "fit_end_s", "n_blocks",

@@ -53,6 +53,10 @@ rpm_mismatch                yes*   measured rpm vs run sheet: > 2 % warning, > 5
                                    fatal for a run sheet's rpm 0 when the 1/rev pulse shows
                                    ``min_revolutions`` regular revolutions
 drive_frequency_mismatch    yes*   drive frequency vs ``excitation_hz``: > 1 % warning, > 5 % fatal
+ringdown_not_single_mode    no**   a bench ring-down (rpm 0) whose moving-block ζ or frequency
+                                   differs from the matrix-pencil cross-check's by more than 15 %
+                                   (and 4 bootstrap σ) or 5 %: a second mode, a tone (mains hum)
+                                   or a drive not cut off (**excluded from identification)
 voltage_mismatch            no**   drive amplitude vs ``voltage_rms`` (and ``ac_bias``) > 5 %
                                    (**excluded from identification); fatal beyond 50 %, and
                                    when the run sheet says 0 V and the drive carries over 1 V
@@ -109,7 +113,8 @@ DEFAULT_MIN_REVOLUTIONS = 5
 NOTE_WARNINGS = frozenset({"truncated_last_line", "truncated_file"})
 
 #: warning codes that keep a record out of the identification (status stays ok)
-EXCLUDE_FROM_IDENTIFICATION = frozenset({"clipping", "voltage_mismatch"})
+EXCLUDE_FROM_IDENTIFICATION = frozenset({"clipping", "voltage_mismatch",
+                                         "ringdown_not_single_mode"})
 
 
 @dataclass(frozen=True)
@@ -433,6 +438,36 @@ def check_pulse(n_edges: int, irregularity: float, channel: str, n_revs: int,
                               f"measured {rpm_measured:.5g} rpm, run sheet {rpm_nominal:g} rpm "
                               f"({100 * dev:.3g} % off)", dev > RPM_FATAL))
     return flags
+
+
+#: largest relative difference of the moving-block ζ from the matrix pencil's on a bench
+#: ring-down (bundled campaigns: <= 2.7 %; a second mode or a 2 % hum: 35-50 %)
+ZETA_CROSS_CHECK_TOLERANCE = 0.15
+#: ... and of the decay frequencies (bundled campaigns: <= 1.5 %)
+FREQUENCY_CROSS_CHECK_TOLERANCE = 0.05
+
+
+def check_ringdown_cross_check(zeta: float, zeta_check: float, zeta_std: float,
+                               f_hz: float, f_check_hz: float, channel: str) -> list[Flag]:
+    """Moving-block ζ and frequency of a bench ring-down against the matrix-pencil cross-check.
+
+    Both assume one viscously damped mode; a second mode, a tone or a forced remainder bends
+    the moving block's envelope (ζ 35-50 % off, bootstrap spread unchanged) and shifts its
+    zero crossings, while the pencil fits several exponentials and keeps the dominant one.
+    """
+    values = (zeta, zeta_check, f_hz, f_check_hz)
+    if not all(isinstance(v, float | int) and math.isfinite(v) for v in values):
+        return []
+    std = zeta_std if math.isfinite(zeta_std) else 0.0
+    dz = abs(zeta - zeta_check)
+    df = abs(f_hz - f_check_hz) / max(abs(f_check_hz), 1e-300)
+    if dz > max(ZETA_CROSS_CHECK_TOLERANCE * abs(zeta_check), 4.0 * std) \
+            or df > FREQUENCY_CROSS_CHECK_TOLERANCE:
+        return [Flag("ringdown_not_single_mode", channel,
+                     f"moving block ζ {zeta:.4g} at {f_hz:.5g} Hz, matrix pencil ζ "
+                     f"{zeta_check:.4g} at {f_check_hz:.5g} Hz: not one damped mode (a second "
+                     "mode, a tone such as mains hum, or the drive not cut off?)")]
+    return []
 
 
 def check_drive_frequency(measured_hz: float, nominal_hz: float | None, channel: str) -> list[Flag]:

@@ -26,6 +26,7 @@ from smartrotor.rig.sensors import (
     RUNSHEET_HEADER,
     campaign_yaml,
     hall_voltage,
+    pulse_train,
     sensor_channels,
     write_record,
 )
@@ -77,7 +78,9 @@ def make_rig_campaign(folder: str | Path, rotor: Rotor | str, responses: list[Ma
         ``run_id``, ``file``, ``series``, ``voltage_rms`` [V], ``t_cut`` [s], optional
         ``duration`` [s], ``fs`` [Hz] (default the campaign's), ``notes``: bench ring-downs at
         0 rpm; with ``rpm`` [rpm] > 0 (and optional ``bearing``) ring-downs with the hinge
-        loaded, marched with exact stick-slip (:func:`smartrotor.rig.signals.ringdown_signals`).
+        loaded, marched with exact stick-slip (:func:`smartrotor.rig.signals.ringdown_signals`);
+        ``pulse: true`` adds the 1/rev pulse channel (its own noise stream: the other channels
+        are those of the record without it).
     fs, duration : float
         Sample rate [Hz] and record length [s] of the responses.
     seed : int
@@ -160,6 +163,10 @@ def make_rig_campaign(folder: str | Path, rotor: Rotor | str, responses: list[Ma
             ch.update(S1=drive, S2=drive.copy())
         else:
             ch["Drive"] = drive
+        if r.get("pulse") and rpm > 0:
+            pulse_rng = np.random.default_rng([seed, len(lines)])
+            ch["OncePerRev"] = pulse_train(tr, rpm, pulse_rng) \
+                + 0.01 * pulse_rng.standard_normal(tr.size)
         write_record(folder / r["file"], ch, rate)
         loaded = (f"; hinge loaded: mu {rd.mu:g} friction moment {rd.friction_moment_Nm:.4g} N m"
                   if rd.friction_moment_Nm > 0 else "")

@@ -108,3 +108,35 @@ def test_repeated_rows_fail_with_their_own_line_and_no_numbers(campaign, tmp_pat
     repeated = rows[-1]
     assert repeated["status"] == "failed" and "line 10" in repeated["error"]
     assert repeated["flap_amplitude_deg"] == ""
+
+
+@pytest.mark.parametrize("extra, flagged", [
+    ("none", False), ("hum", True), ("second_mode", True), ("drive_left_on", True)])
+def test_a_bench_ringdown_that_is_not_one_damped_mode_is_flagged(extra, flagged):
+    """Found by fuzzing: ζ 35-50 % off, status ok, usable. Reference: the signal's own ζ = 0.02
+    and 20 Hz; the matrix pencil (several exponentials) keeps the dominant mode."""
+    from smartrotor.pipeline.ingest import analyse_ringdown
+    from smartrotor.records.quality import identification_use
+
+    fs, tc, z, f = 1000.0, 0.3, 0.02, 20.0
+    t = np.arange(int(4 * fs)) / fs
+    sig = z * 2 * np.pi * f / np.sqrt(1 - z * z)
+    env = np.where(t < tc, 1.0, np.exp(-sig * (t - tc)))
+    flap = env * np.cos(2 * np.pi * f * t)
+    drive = np.where(t < tc, np.sin(2 * np.pi * f * t), 0.0)
+    if extra == "hum":
+        flap = flap + 0.02 * np.sin(2 * np.pi * 50.0 * t)
+    elif extra == "second_mode":
+        flap = flap + 0.8 * env * np.cos(2 * np.pi * 20.5 * t)
+    elif extra == "drive_left_on":      # the drive falls to 15 % of its level, not to 0
+        flap = flap + np.where(t < tc, 0.0, 0.05 * np.sin(2 * np.pi * f * t))
+        drive = np.where(t < tc, drive, 0.15 * np.sin(2 * np.pi * f * t))
+    flap = flap + np.random.default_rng(1).normal(0, 2e-3, t.size)
+    res, flags = analyse_ringdown({"flap": flap, "drive": drive}, fs, {"rpm": 0},
+                                  labels={"flap": "Hall"})
+    codes = [fl.code for fl in flags]
+    assert ("ringdown_not_single_mode" in codes) is flagged, (codes, res["zeta_moving_block"])
+    if flagged:
+        assert identification_use("ok", flags)[0] is False
+    else:
+        assert res["zeta_moving_block"] == pytest.approx(z, rel=0.05)

@@ -22,6 +22,7 @@ from smartrotor.errors import InputError, SmartrotorError
 from smartrotor.physics.condition import Overrides, operating_point
 from smartrotor.physics.coupled import CoupledModel, flap_mode
 from smartrotor.physics.hinge import flap_friction_magnitude
+from smartrotor.pipeline.identify.forced import MU_RANGE
 from smartrotor.pipeline.identify.ringdown import record_channels, ringdown_exclusion, ringdown_rpm
 from smartrotor.pipeline.identify.tables import CONFIDENCE, METHODS, point_row, row_flag
 from smartrotor.pipeline.points import ENVIRONMENT
@@ -235,6 +236,13 @@ def identify_loaded_ringdowns(rotor: Rotor, rows: Sequence[Mapping[str, Any]], f
             if bad:
                 row["details"] += "; left out: " + "; ".join(
                     f"{a.row.get('run_id')}: {a.exclusion}" for a in bad)
+            if not MU_RANGE[0] <= mu <= MU_RANGE[1]:
+                # e.g. a run sheet's rpm off by a factor (the normal force goes with rpm^2)
+                row.update(status="at_bound", identifiable=False,
+                           reason=f"mu = {mu:.4g} is beyond the plausible range "
+                                  f"{MU_RANGE[0]:g}-{MU_RANGE[1]:g} of a hinge friction "
+                                  "coefficient: check the ring-downs' rpm and the flap "
+                                  "calibration")
         out.append(row)
     okz = [a for a in analysed if not a.exclusion and math.isfinite(a.zeta_model)]
     zrow = {"campaign": campaign, "parameter": "zeta", "method": method, "n": len(okz),
@@ -249,5 +257,9 @@ def identify_loaded_ringdowns(rotor: Rotor, rows: Sequence[Mapping[str, Any]], f
                     identifiable=math.isfinite(u))
         zrow["details"] = (f"modal zeta of the model whose flap mode decays as fitted; {how}; "
                            "decay zeta " + ", ".join(f"{a.zeta_decay:.4g}" for a in okz))
+        if not 0.0 < z < 1.0:
+            zrow.update(status="at_bound", identifiable=False,
+                        reason=f"zeta = {z:.4g} is not that of a decaying, oscillating mode "
+                               "(0 < zeta < 1)")
     out.append(zrow)
     return out, points

@@ -48,9 +48,15 @@ def record_channels(records_dir: Path | None, run_id: str
 
 
 def ringdown_rpm(row: Mapping[str, Any]) -> float:
-    """Return the rotor speed of a ring-down row [rpm] (0 when blank)."""
+    """Return the rotor speed of a ring-down row [rpm].
+
+    Measured by its 1/rev pulse where the record has one, else the run sheet's (0 when blank).
+    """
     rpm = csv_number(row, "rpm")
-    return 0.0 if rpm is None else rpm
+    if not rpm:
+        return 0.0
+    measured = csv_number(row, "measured_rpm")
+    return measured if measured is not None and measured > 0 else rpm
 
 
 def ringdown_exclusion(row: Mapping[str, Any]) -> str:

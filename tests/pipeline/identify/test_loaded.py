@@ -172,7 +172,7 @@ def rig_campaign(tmp_path_factory):
                       voltage_rms=30, t_cut=0.2) for k in (1, 2)]
     ringdowns += [dict(run_id=f"loaded-{rpm}", file=f"records/l{rpm}.lvm",
                        series=f"loaded-{rpm}", voltage_rms=95, t_cut=0.2, rpm=rpm,
-                       duration=0.5) for rpm in (300, 450)]
+                       duration=0.5, pulse=True) for rpm in (300, 450)]
     make_rig_campaign(raw, "froude", responses, ringdowns, fs=5000.0, duration=1.0, seed=5)
     for row in read_runsheet(raw):
         rid = row["run_id"]
@@ -210,6 +210,34 @@ def test_campaign_identification_end_to_end(rig_campaign):
     loaded = [p for p in points if p["kind"] == "loaded_ringdown"]
     assert [p["run_id"] for p in loaded] == ["loaded-300", "loaded-450"]
     assert all(p["used"] == "true" and float(p["mu"]) > 0 for p in loaded)
+
+
+@pytest.mark.slow
+def test_a_loaded_ringdown_at_a_wrong_rpm_is_refused_or_never_ok(rig_campaign, tmp_path):
+    """Found by fuzzing: rpm 7.5 (Hz written for 450 rpm) gave mu = 360, status ok.
+
+    Reference: the rig's own 1/rev pulse (450 rpm) and the plausible range of a friction
+    coefficient (MU_RANGE); the normal force goes with rpm^2.
+    """
+    from smartrotor.fileio import read_csv
+    from smartrotor.pipeline.identify import MU_RANGE
+    from smartrotor.pipeline.identify.loaded import identify_loaded_ringdowns
+    from smartrotor.pipeline.ingest import process_run
+    from smartrotor.records.campaign import read_runsheet
+
+    raw, proc, _ = rig_campaign
+    table = {r["run_id"]: r for r in read_csv(proc / "ringdowns.csv")}
+    assert float(table["loaded-450"]["measured_rpm"]) == pytest.approx(450, rel=0.01)
+    row = dict(next(r for r in read_runsheet(raw) if r["run_id"] == "loaded-450"), rpm=7.5)
+    s = process_run(raw, "loaded-450", tmp_path / "x.h5", tmp_path / "x.json", row=row)
+    assert s["status"] == "failed" and "rpm_mismatch" in {f["code"] for f in s["quality_flags"]}
+    # without a pulse to check it (measured_rpm blank), mu is never passed as ok
+    rows = [dict(r, rpm=str(float(r["rpm"]) / 60), measured_rpm="") for r in table.values()]
+    out, _ = identify_loaded_ringdowns(load_rotor("froude"), rows, "hover_stand", "rig",
+                                       proc / "records")
+    mu = next(r for r in out if r["parameter"] == "mu_no_bearing")
+    assert mu["value"] > MU_RANGE[1] and mu["status"] == "at_bound" and not mu["identifiable"]
+    assert "plausible range" in mu["reason"]
 
 
 def test_zeta_interval_reaching_zero_is_not_identified():
