@@ -405,12 +405,15 @@ def tone_basis(t: np.ndarray, finite: np.ndarray, sample_rate_hz: float, t0_s: f
     basis : ndarray
         Columns: constant, cos/sin of each tone component, cos/sin of each n/rev kept.
     lines : list of float
-        Frequencies of the fitted lines [Hz] (tone components, then the n/rev kept).
+        Frequencies of the fitted lines as sampled, in [0, fs/2] [Hz] (tone components, then
+        the n/rev kept).  A component that would alias within one resolution bin of another
+        line, of 0 Hz or of fs/2 is left out.
 
     Raises
     ------
     InputError
-        If fewer than four samples, or less than one period, are left.
+        If fewer than four samples, or less than one period, are left, or the tone is at or
+        beyond the Nyquist frequency (or aliases onto 0 Hz).
     """
     keep = finite.copy()
     psi = None
@@ -426,20 +429,46 @@ def tone_basis(t: np.ndarray, finite: np.ndarray, sample_rate_hz: float, t0_s: f
         raise InputError(f"record shorter than one period of {frequency_hz} Hz")
     keep &= t <= t_k[0] + periods / frequency_hz + 0.5 / sample_rate_hz
     tt = t[keep] - t0_s
+    resolution = 1.0 / max(tt[-1] - tt[0], 1e-300)
+    nyquist = 0.5 * sample_rate_hz
+
+    def alias(f: float) -> float:
+        """Return the frequency a sampled line of ``f`` shows, in [0, fs/2]."""
+        return abs((f + nyquist) % sample_rate_hz - nyquist)
+
+    if alias(frequency_hz) < resolution or nyquist - alias(frequency_hz) < resolution \
+            or frequency_hz > nyquist:
+        raise InputError(f"the tone at {frequency_hz:.6g} Hz is not measurable at "
+                         f"{sample_rate_hz:.6g} samples/s (at or beyond the Nyquist frequency "
+                         f"{nyquist:.6g} Hz, or aliased onto 0 Hz)")
+    # lines already in the model, as sampled: the constant (0 Hz) and the Nyquist frequency,
+    # where a sine column vanishes; a component falling within one resolution bin of one of
+    # them (an overtone 3f at fs/4 aliases onto f, 2f at fs/3 onto f, 3f at fs/3 onto 0 Hz)
+    # would split its line with it
+    taken = [0.0, nyquist]
+
+    def free(f: float) -> bool:
+        return min(abs(alias(f) - g) for g in taken) >= resolution
+
     cols = [np.ones_like(tt)]
-    tone_freqs = [k * frequency_hz for k in range(1, n_overtones + 1)]
-    for f in tone_freqs:
+    tone_freqs = []
+    for k in range(1, n_overtones + 1):
+        f = k * frequency_hz
+        if k > 1 and not free(f):
+            continue
+        tone_freqs.append(f)
+        taken.append(alias(f))
         cols += [np.cos(2 * np.pi * f * tt), np.sin(2 * np.pi * f * tt)]
-    lines = list(tone_freqs)
+    lines = [alias(f) for f in tone_freqs]
     if psi is not None:
         rotor_hz = rotor_speed_rpm(edges) / 60.0
-        resolution = 1.0 / (tt[-1] - tt[0])
         p = psi[keep]
         for n in range(1, n_rev + 1):
-            if min(abs(n * rotor_hz - f) for f in tone_freqs) < resolution:
+            if not free(n * rotor_hz):
                 continue
+            taken.append(alias(n * rotor_hz))
             cols += [np.cos(n * p), np.sin(n * p)]
-            lines.append(n * rotor_hz)
+            lines.append(alias(n * rotor_hz))
     return keep, np.column_stack(cols), lines
 
 

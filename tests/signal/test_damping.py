@@ -273,3 +273,31 @@ def test_lightly_damped_decay_is_still_accepted():
     t, y, drive, fd = decay(0.005, noise=0.002, seed=5, post_decays=6.0)
     r = ringdown(y, 2000.0, drive=drive, n_bootstrap=0)
     assert r.zeta == pytest.approx(0.005, rel=0.05)
+
+
+def test_a_decay_logged_with_negative_zeros_is_analysed():
+    """Found by fuzzing: "-0.000" beside "0.000" counted as a zero crossing (np.signbit), 0/0
+    gave a NaN frequency and a traceback. Reference: the decay's own ζ = 0.02."""
+    from smartrotor.signal.damping import ringdown
+
+    fs, f, z = 1000.0, 20.0, 0.02
+    t = np.arange(3000) / fs
+    y = 2.0 * np.exp(-z * 2 * np.pi * f * t) * np.cos(2 * np.pi * f * t) \
+        + np.random.default_rng(0).normal(0, 2e-4, t.size)
+    y = np.round(y, 3)
+    y[np.abs(y) < 5e-4] = -0.0          # the logger's "-0.000"
+    assert np.signbit(y[y == 0]).all()
+    r = ringdown(y, fs, n_bootstrap=10)
+    assert r.zeta == pytest.approx(z, rel=0.05) and r.frequency_hz == pytest.approx(f, rel=0.01)
+
+
+def test_a_decay_of_tiny_amplitude_is_analysed():
+    """Found by fuzzing: the Coulomb fit's start values were clipped inside its bounds by an
+    absolute 1e-12, which crossed them for a decay of amplitude 1e-12 (scipy ValueError)."""
+    from smartrotor.signal.damping import ringdown
+
+    fs, f, z = 2000.0, 20.0, 0.02
+    t = np.arange(6000) / fs
+    y = 1e-12 * np.exp(-z * 2 * np.pi * f * t) * np.cos(2 * np.pi * f * t)
+    r = ringdown(y, fs, n_bootstrap=10)
+    assert r.zeta == pytest.approx(z, rel=0.02)

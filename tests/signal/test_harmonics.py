@@ -104,3 +104,29 @@ def test_smooth_edges_keeps_a_speed_ramp():
 def test_wrap_deg():
     assert hm.wrap_deg(190.0) == pytest.approx(-170.0)
     assert hm.wrap_deg(-180.0) == 180.0
+
+
+@pytest.mark.parametrize("f", [250.0, 1000.0 / 3, 200.0, 499.0])
+def test_tone_at_a_fraction_of_the_sample_rate_keeps_its_amplitude(f):
+    """Found by fuzzing: at fs/4 the 3rd overtone (fs/3: the 2nd) aliases onto the tone, and
+    the fit split the line between two equal columns (amplitude halved, status ok).
+    Reference: the synthetic signal's own amplitude 2, phase 0.5 rad and mean 1."""
+    from smartrotor.signal.harmonics import tone
+
+    fs = 1000.0
+    t = np.arange(4000) / fs
+    y = 2.0 * np.cos(2 * np.pi * f * t + 0.5) + 1.0
+    r = tone(y, fs, f)
+    assert r.amplitude == pytest.approx(2.0, rel=1e-6)
+    assert r.mean == pytest.approx(1.0, abs=1e-6)
+    assert r.phase_deg == pytest.approx(np.degrees(0.5), abs=1e-4)
+
+
+@pytest.mark.parametrize("f", [500.0, 600.0, 1000.0])
+def test_tone_at_or_beyond_nyquist_is_refused(f):
+    from smartrotor.errors import InputError
+    from smartrotor.signal.harmonics import tone
+
+    t = np.arange(4000) / 1000.0
+    with pytest.raises(InputError, match="Nyquist"):
+        tone(np.cos(2 * np.pi * f * t + 0.3), 1000.0, f)

@@ -101,6 +101,8 @@ def moving_block(
         If fewer than two block positions lie above the noise floor.
     """
     y = np.asarray(y, dtype=float)
+    if not (np.isfinite(frequency_hz) and frequency_hz > 0):
+        raise InputError(f"moving block needs a positive decay frequency (got {frequency_hz})")
     dt = 1.0 / sample_rate_hz
     omega = 2.0 * np.pi * frequency_hz
     period_n = sample_rate_hz / frequency_hz

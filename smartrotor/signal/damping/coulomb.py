@@ -344,7 +344,11 @@ def coulomb_waveform_fit(
     scale = [0.05 * half, a0, 0.05 * omega_d, 0.05, 0.05 * a0, 0.05 * a0]
 
     def fit(x0: np.ndarray, n_half: int | None):
-        x0 = np.clip(x0, np.asarray(lower) + 1e-12, np.asarray(upper) - 1e-12)
+        # inside the bounds by a margin relative to their width (an absolute 1e-12 crossed
+        # them for a decay of amplitude 1e-12: scipy refused the start)
+        lo, hi = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
+        margin = np.where(np.isfinite(hi - lo), 1e-9 * (hi - lo), 0.0)
+        x0 = np.clip(x0, lo + margin, hi - margin)
         return least_squares(lambda p: coulomb_decay(t, *p, max_half_cycles=n_half) - yy,
                              x0=x0, bounds=(lower, upper), x_scale=scale)
 

@@ -122,8 +122,8 @@ def zero_crossing_frequency(
     shift an offset error gives.
     """
     x = np.asarray(y, dtype=float) - offset
-    s = np.signbit(x)
-    idx = np.flatnonzero(s[1:] != s[:-1])
+    s = x < 0.0                 # not signbit: -0.0 beside +0.0 (a logger's "-0.000") is no
+    idx = np.flatnonzero(s[1:] != s[:-1])          # crossing, and would give 0/0 below
     if idx.size < 3:
         raise InputError("fewer than three zero crossings in the decay")
     frac = x[idx] / (x[idx] - x[idx + 1])
