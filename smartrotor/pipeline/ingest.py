@@ -468,7 +468,8 @@ def process_run(
             # train (pulses may be rarer), nor a ring-down (its signal may be brief)
             steady = test == "response" and canonical != "once_per_rev"
             flags += qc.check_range(values, labels[canonical], rails, glitches=steady)
-            flags += qc.check_clipping(values, labels[canonical], rails)
+            if canonical != "once_per_rev":   # a pulse is flat-topped by nature: only its
+                flags += qc.check_clipping(values, labels[canonical], rails)   # edges are used
         flags += _calibration_flags(cfg, full, raw, units, labels)
         _fatal(record, flags)
         try:

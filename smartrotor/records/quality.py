@@ -25,7 +25,7 @@ flat_channel                yes*   every sample of a used channel equal (dead or
                                    sensor; *warning if optional)
 length_mismatch             yes    mapped channels of one record differ in length
 clipping                    no**   samples at the ADC rails (``adc_range``) or flat-topped
-                                   (**excluded from identification)
+                                   (**excluded from identification; not the 1/rev pulse)
 out_of_range                yes    samples beyond the ADC rails (``adc_range``) by more than 1 %
                                    of the range: no reading of that ADC (a corrupt file, or a
                                    wrong ``adc_range``)

@@ -30,8 +30,10 @@ def pulse_edges(
 ) -> np.ndarray:
     """Find the times of the rising edges of a 1/rev pulse train [s].
 
-    The two levels are the 2nd and 99.8th percentiles; a pulse is active-high if it is high less
-    than half the time, otherwise the signal is inverted first.  Edges are found with hysteresis
+    The idle level is the median (a pulse is the shorter state: active-high if high less than
+    half the time, otherwise the signal is inverted first, as for an active-low open-collector
+    sensor), the pulse level the median of the samples beyond half-way to the farther extreme;
+    so a pulse of any width finds both.  Edges are found with hysteresis
     (40 % / 60 % of the level difference) and located to a fraction of a sample by linear
     interpolation of the 50 % crossing.
 
@@ -54,10 +56,15 @@ def pulse_edges(
     y = np.asarray(pulse, dtype=float)
     if y.size < 4 or not np.all(np.isfinite(y)):
         return np.empty(0)
-    lo, hi = np.percentile(y, [2.0, 99.8])
-    if np.mean(y > 0.5 * (lo + hi)) > 0.5:
+    # the idle level is the median (a pulse is the shorter state); the pulse level is the
+    # median of the samples beyond half-way to the farther extreme -- percentiles (2nd and
+    # 99.8th) both fell on the idle level for a pulse shorter than 2 % (or 0.2 %) of a rev
+    lo = float(np.median(y))
+    if lo - float(np.min(y)) > float(np.max(y)) - lo:      # active-low: pulses below idle
         y = -y
-        lo, hi = -hi, -lo
+        lo = -lo
+    top = float(np.max(y))
+    hi = float(np.median(y[y >= lo + 0.5 * (top - lo)]))
     span = hi - lo
     low_part = y[y < lo + 0.5 * span]
     noise = 1.4826 * np.median(np.abs(low_part - np.median(low_part))) if low_part.size else 0.0

@@ -130,3 +130,25 @@ def test_tone_at_or_beyond_nyquist_is_refused(f):
     t = np.arange(4000) / 1000.0
     with pytest.raises(InputError, match="Nyquist"):
         tone(np.cos(2 * np.pi * f * t + 0.3), 1000.0, f)
+
+
+@pytest.mark.parametrize("active_low", [False, True])
+@pytest.mark.parametrize("width_deg", [0.5, 5.0, 90.0])
+def test_pulses_of_any_width_and_polarity_are_found(active_low, width_deg):
+    """Found by fuzzing: an active-low pulse under 7° wide (an open-collector Hall sensor) gave
+    1475 'edges' in 60 revs; an active-high one under 0.2 % of a rev was 'missing'.
+    Reference: the edge times the train was built with (900 rpm, 60 revolutions)."""
+    fs, rpm = 20000.0, 900.0
+    period = 60.0 / rpm
+    t = np.arange(int(60 * period * fs)) / fs
+    phase = (t / period) % 1.0
+    high = phase < width_deg / 360.0
+    y = np.where(high, 5.0, 0.0) + 0.01 * np.random.default_rng(2).standard_normal(t.size)
+    if active_low:
+        y = 5.0 - y
+    edges = hm.pulse_edges(y, fs)
+    assert edges.size == 59               # the first pulse starts at t = 0: no rising edge
+    assert hm.rotor_speed_rpm(edges) == pytest.approx(rpm, rel=1e-4)
+    # the start of each pulse (the falling edge of an active-low one), within two samples
+    offset = (edges + 0.5 * period) % period - 0.5 * period
+    assert np.abs(offset).max() < 2.0 / fs
