@@ -55,7 +55,7 @@ _CHECKS: dict[str, tuple[Any, str]] = {
 
 
 def param(unit: str, check: str = "positive", doc: str = "", kind: str = "quantity",
-          choices: tuple[str, ...] = (), default: Any = None) -> Any:
+          choices: tuple[str, ...] = (), default: Any = None, maximum: int | None = None) -> Any:
     """Declare a configuration parameter (a dataclass field with schema metadata).
 
     Parameters
@@ -74,9 +74,12 @@ def param(unit: str, check: str = "positive", doc: str = "", kind: str = "quanti
         Value of a model switch added after rotor files were written: a file without the key
         gets it (recorded with ``source: assumed`` and a note saying so); ``None`` means the key
         is required.
+    maximum : int, optional
+        Largest value of an ``int`` parameter (a count beyond it would take more memory and
+        time than a prediction may: a rotor file is untrusted input).
     """
     return field(metadata={"unit": unit, "check": check, "doc": doc, "kind": kind,
-                           "choices": choices, "default": default})
+                           "choices": choices, "default": default, "maximum": maximum})
 
 
 # --------------------------------------------------------------------------------------------
@@ -88,7 +91,7 @@ class RotorGeometry:
     """Global rotor geometry and operating point."""
 
     radius: float = param("m", doc="rotor radius R")
-    n_blades: int = param("", kind="int", doc="number of blades")
+    n_blades: int = param("", kind="int", doc="number of blades", maximum=12)
     operating_speed: float = param("rad/s", doc="nominal rotor speed")
     root_cutout: float = param("m", "nonnegative", doc="radius where the lifting blade begins")
     chord: float = param("m", doc="blade chord c")
@@ -243,13 +246,17 @@ BLADE_LIFT_DEFICIENCY = ("quasi-steady", "theodorsen", "loewy")
 class Analysis:
     """Discretisation and model options of the analysis (paper, sec. III.D.3)."""
 
-    n_blade_elements: int = param("", kind="int", doc="spatial elements along the blade")
-    n_bender_elements: int = param("", kind="int", doc="spatial elements along the bender")
-    n_flap_modes: int = param("", kind="int", doc="blade flap modes kept")
-    n_torsion_modes: int = param("", kind="int", doc="blade torsion modes kept")
-    n_actuator_modes: int = param("", kind="int", doc="actuator modes kept")
-    n_time_elements: int = param("", kind="int", doc="finite elements in time per period")
-    time_element_order: int = param("", kind="int", doc="order of the Lagrange time basis")
+    n_blade_elements: int = param("", kind="int", doc="spatial elements along the blade",
+                                  maximum=200)
+    n_bender_elements: int = param("", kind="int", doc="spatial elements along the bender",
+                                   maximum=200)
+    n_flap_modes: int = param("", kind="int", doc="blade flap modes kept", maximum=20)
+    n_torsion_modes: int = param("", kind="int", doc="blade torsion modes kept", maximum=20)
+    n_actuator_modes: int = param("", kind="int", doc="actuator modes kept", maximum=20)
+    n_time_elements: int = param("", kind="int", doc="finite elements in time per period "
+                                 "(the first mesh; refined up to 512 with friction)", maximum=512)
+    time_element_order: int = param("", kind="int", doc="order of the Lagrange time basis",
+                                    maximum=12)
     flap_indicial: str = param("", kind="str", choices=FLAP_INDICIAL_SETS,
                                doc="indicial constants of the flap section aerodynamics")
     blade_compressibility: bool = param("", kind="bool", doc="Prandtl-Glauert lift slope of "
@@ -414,6 +421,8 @@ def _convert(meta: Mapping[str, Any], raw: Mapping[str, Any], file: str, key: st
             _raise(file, key, f"must be a positive whole number, got {value!r}")
         if given_unit not in ("", "-"):
             _raise(file, key, f"is a count and takes no unit, got {given_unit!r}")
+        if meta.get("maximum") is not None and int(value) > meta["maximum"]:
+            _raise(file, key, f"must be at most {meta['maximum']}, got {value!r}")
         return int(value), given_unit
     si_unit = meta["unit"]
     if "unit" not in raw and si_unit not in ("",):
@@ -652,6 +661,8 @@ def rotor_json_schema() -> dict[str, Any]:
                                  "str": {"type": "string"}, "bool": {"type": "boolean"}}[kind]
         if f.metadata.get("choices"):
             value = {"enum": list(f.metadata["choices"])}
+        if f.metadata.get("maximum") is not None:
+            value = {**value, "maximum": f.metadata["maximum"]}
         extra = ({"default": {"value": f.metadata["default"]}}
                  if f.metadata.get("default") is not None else {})
         return {

@@ -226,12 +226,32 @@ def to_si(value: float, unit: str, si_unit: str) -> float:
     source = parse_unit(unit)
     target = parse_unit(si_unit)
     try:
-        return float((value * source / target).to("").magnitude)
+        out = float((value * source / target).to("").magnitude)
     except pint.errors.DimensionalityError as exc:
         want = f"{si_unit!r}" if si_unit else "dimensionless"
         raise InputError(
             f"unit {unit!r} has the wrong dimension (expected something convertible to {want})"
         ) from exc
+    # pint takes the radian for a pure number: an angle without its unit would be read in
+    # radians (twist 1.0 as 57 deg), a ratio in degrees as radians (20 deg as 0.349), and Hz
+    # (cycles per second) as rad/s, 2 pi too small
+    have, want = _angle_power(source), _angle_power(target)
+    if have != want:
+        if want and not have:
+            cycles = dict(source.to_root_units().units._units) == {"second": -1}
+            hint = ("Hz counts cycles, not radians: give rpm or rad/s" if cycles else
+                    f"give the unit (e.g. {si_unit!r}, or in degrees); a bare number is not "
+                    "taken as radians")
+            raise InputError(f"unit {unit!r} has no angle, but {si_unit!r} has one: {hint}")
+        target_text = repr(si_unit) if si_unit else "a pure number"
+        raise InputError(f"unit {unit!r} has an angle, but {target_text} has none (a ratio is "
+                         "given plain or in %)")
+    return out
+
+
+def _angle_power(quantity) -> int:  # noqa: ANN001 - pint type kept private
+    """Return the power of the radian in a pint quantity's root units (deg/s: 1, 1/rad: -1)."""
+    return int(round(quantity.to_root_units().units._units.get("radian", 0)))
 
 
 def from_si(value: float, si_unit: str, unit: str) -> float:

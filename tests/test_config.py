@@ -115,6 +115,18 @@ def _broken(raw, edit):
         (lambda d: d.update(extras={}), "extras", "unknown section"),
         (lambda d: d["materials"]["pzt5h"]["d31"].update(value=0.0),
          "bender.layers[0].material", "not piezoelectric"),
+        # found by fuzzing: an angle without its unit was read in radians, a ratio in degrees
+        # as radians, Hz as rad/s; a count of 1e8 time elements stopped the run (MemoryError)
+        (lambda d: d["rotor"]["twist"].update(value=1.0, unit=""), "rotor.twist",
+         "not taken as radians"),
+        (lambda d: d["flap"]["chord_ratio"].update(value=20, unit="deg"), "flap.chord_ratio",
+         "has an angle"),
+        (lambda d: d["rotor"]["operating_speed"].update(value=15, unit="Hz"),
+         "rotor.operating_speed", "Hz counts cycles"),
+        (lambda d: d["analysis"]["n_time_elements"].update(value=100_000_000),
+         "analysis.n_time_elements", "at most 512"),
+        (lambda d: d["rotor"]["n_blades"].update(value=1_000_000), "rotor.n_blades",
+         "at most 12"),
     ],
 )
 def test_configuration_errors_name_the_key(raw, edit, key, phrase):

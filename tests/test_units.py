@@ -2,6 +2,7 @@
 
 import math
 
+import numpy as np
 import pytest
 
 from smartrotor.errors import InputError
@@ -98,3 +99,29 @@ def test_unit_cache_can_be_switched_off(fresh_registry, monkeypatch):
     units.registry.cache_clear()
     assert units.unit_cache_folder() is None
     assert to_si(1.0, "ft", "m") == pytest.approx(0.3048, rel=1e-12)
+
+
+@pytest.mark.parametrize("value, unit, si_unit, match", [
+    (1.0, "", "rad", "bare number is not taken as radians"),    # twist 1.0 read as 57 deg
+    (20.0, "deg", "", "has an angle"),                          # a ratio in degrees
+    (15.0, "Hz", "rad/s", "Hz counts cycles"),                  # 2 pi too small
+    (5.73, "", "1/rad", "bare number"),
+])
+def test_an_angle_is_never_taken_for_a_pure_number(value, unit, si_unit, match):
+    """pint takes the radian as dimensionless; a rotor file must say which angle it means.
+    Reference: the units' definitions (deg = pi/180 rad, rpm = 2 pi rad/min)."""
+    from smartrotor.errors import InputError
+    from smartrotor.units import to_si
+
+    with pytest.raises(InputError, match=match):
+        to_si(value, unit, si_unit)
+
+
+@pytest.mark.parametrize("value, unit, si_unit, expected", [
+    (1.0, "deg", "rad", np.pi / 180), (900.0, "rpm", "rad/s", 30 * np.pi),
+    (0.1, "1/deg", "1/rad", 18 / np.pi), (20.0, "percent", "", 0.2),
+    (2.0, "turn", "rad", 4 * np.pi)])
+def test_angles_convert_with_their_units(value, unit, si_unit, expected):
+    from smartrotor.units import to_si
+
+    assert to_si(value, unit, si_unit) == pytest.approx(expected, rel=1e-12)

@@ -96,7 +96,8 @@ def _model_error(p: Any) -> str:
 
 
 #: what the numerics raise on conditions they cannot take (an overflow, a singular matrix)
-NUMERICAL_FAILURES = (ArithmeticError, np.linalg.LinAlgError, ValueError)
+#: the model failing at a condition (MemoryError: a discretisation too large for this machine)
+NUMERICAL_FAILURES = (ArithmeticError, np.linalg.LinAlgError, ValueError, MemoryError)
 
 
 def _numerical_error(exc: BaseException) -> str:
