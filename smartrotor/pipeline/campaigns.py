@@ -409,7 +409,49 @@ def campaign_problems(folder: str | Path) -> list[Problem]:
     n = 0
     while n < len(problems) and problems[n].file in (where, str(folder.resolve())):
         n += 1
-    return problems[:n] + rotor + problems[n:]
+    model = [] if rotor else model_range_problems(config, problems)
+    return problems[:n] + rotor + problems[n:] + model
+
+
+def model_range_problems(config: CampaignConfig, known: list[Problem] = ()) -> list[Problem]:
+    """Warnings for run-sheet rows whose conditions the model will refuse (nothing is solved).
+
+    The operating-point checks of :func:`smartrotor.physics.condition.operating_point` —
+    collective within ±30°, drive frequency 1 Hz-10 kHz, rpm 0 or at least 1, vacuum pressure
+    1-5 mbar — on every response row that has no fatal problem of its own (``known``): the
+    records would be analysed, and every prediction of the row would name the same problem.
+
+    Parameters
+    ----------
+    config : CampaignConfig
+        The campaign (its rotor must load).
+    known : list of Problem
+        Problems already found (rows with a fatal one are skipped).
+    """
+    from smartrotor.config import load_rotor
+    from smartrotor.physics.condition import operating_point
+    from smartrotor.physics.environment import atmosphere
+    from smartrotor.pipeline.points import conditions
+
+    try:
+        rotor = load_rotor(rotor_file(config))
+    except SmartrotorError:
+        return []
+    sheet = str(config.folder / RUNSHEET_FILE)
+    bad_lines = {p.line for p in known if p.fatal and p.file == sheet}
+    lines, _ = runsheet_problems(config.folder)
+    out = []
+    for line, row in lines:
+        if line in bad_lines or row.get("test") != "response":
+            continue
+        try:
+            cond, _ = operating_point(rotor, **conditions(row, config.data["facility"]))
+            atmosphere(cond.environment, cond.pressure)
+        except SmartrotorError as exc:
+            out.append(Problem(sheet, line, None, f"the model will refuse this test point: "
+                               f"{exc} (its record is analysed; its prediction says this)",
+                               fatal=False))
+    return out
 
 
 def rotor_input(entry: CampaignEntry) -> list[str]:

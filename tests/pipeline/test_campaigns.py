@@ -205,3 +205,22 @@ def test_a_rotor_file_saved_by_a_windows_editor_loads(campaign, encoding):
     path.write_text(path.read_text().replace("rotor: froude", "rotor: mine.yaml"))
     assert campaign_entry(campaign).ok
     assert load_rotor(campaign / "mine.yaml").blade == load_rotor("froude").blade
+
+
+def test_check_warns_of_test_points_the_model_will_refuse(campaign):
+    """Found by fuzzing: collective 45 deg passed check; every prediction of the row failed.
+    Reference: the operating-point limits of smartrotor.physics.condition (±30 deg)."""
+    from smartrotor.pipeline.campaigns import campaign_problems
+
+    path, header, rows = (campaign / "runsheet.csv",
+                          *(lambda ls: (ls[0], ls[1:]))((campaign / "runsheet.csv")
+                                                         .read_text().splitlines()))
+    cols = header.split(",")
+    k = cols.index("collective_deg")
+    cells = rows[0].split(",")
+    cells[k] = "45"
+    path.write_text("\n".join([header, ",".join(cells), *rows[1:]]) + "\n")
+    problems = campaign_problems(campaign)
+    model = [p for p in problems if "the model will refuse" in p.message]
+    assert [(p.line, p.fatal) for p in model] == [(2, False)]
+    assert "collective must be within" in model[0].message
