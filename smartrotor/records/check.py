@@ -25,7 +25,12 @@ from pathlib import Path
 
 from smartrotor.errors import ConfigError, RecordError, SmartrotorError
 from smartrotor.records import quality as qc
-from smartrotor.records.calibration import apply_channel_calibration, monotonic_problem
+from smartrotor.records.calibration import (
+    apply_balance,
+    apply_channel_calibration,
+    calibrate,
+    monotonic_problem,
+)
 from smartrotor.records.campaign import (
     CAMPAIGN_FILE,
     CampaignConfig,
@@ -183,13 +188,24 @@ def _calibration(cfg: CampaignConfig, record, selected, labels: dict[str, str], 
                                f"calibration/{canonical}",
                                f"calibration_not_monotonic: channel {label!r}: {problem}"))
     balance = cfg.calibration.get("balance")
-    if balance and any(c.startswith("balance_") for c in labels):
-        import numpy as np
-
-        k = np.asarray(balance.get("matrix"), dtype=float)
-        if k.shape == (3, 3) and np.linalg.matrix_rank(k) < 3:
+    bridges = sorted(c for c in labels if c.startswith("balance_"))
+    if balance and bridges:
+        # the whole balance calibration on the first samples: matrix, bridge units, load units
+        # (a 'units: [lb, ...]' or an 'input_unit: degC' failed every record in the run)
+        inputs = {c: selected.channels[labels[c]][:2] for c in bridges}
+        units = {}
+        for c in bridges:
+            key = next((k for k, v in cfg.channel_map.items() if v == c), labels[c])
+            units[c] = overrides.get(key, overrides.get(labels[c],
+                                                        record.units.get(labels[c], "")))
+        try:
+            if len(bridges) == 3:
+                apply_balance(inputs, units, balance)
+            else:
+                calibrate(inputs, units, {"balance": balance})
+        except SmartrotorError as exc:
             out.append(Problem(str(Path(cfg.folder) / CAMPAIGN_FILE), None,
-                               "calibration/balance/matrix", "balance matrix is singular"))
+                               "calibration/balance", str(exc)))
     return out
 
 

@@ -70,3 +70,12 @@ def test_check_names_a_rotor_outside_the_campaign(campaign, capsys):
     assert main(["check", str(campaign)]) == 2
     out = capsys.readouterr().out
     assert "'rotor'" in out and "leaves the campaign" in out
+
+
+def test_check_applies_the_balance_calibration_with_its_units(campaign):
+    """Found by fuzzing: load units of pound-mass or a bridge unit of degC passed check and
+    failed every response record in the run. Reference: the units' dimensions."""
+    _edit(campaign / "campaign.yaml", "    input_unit: mV\n    offsets:",
+          "    input_unit: degC\n    offsets:")
+    problems = [p for p in check_campaign(campaign) if p.key == "calibration/balance"]
+    assert problems and all(p.fatal and "degC" in p.message for p in problems)
