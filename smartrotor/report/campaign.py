@@ -300,6 +300,8 @@ def _ringdown_rows(rows: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
             "zeta_pencil": csv_number(r, "zeta_cross_check"),
             "zeta_coulomb": csv_number(r, "zeta_coulomb"),
             "friction_deg": csv_number(r, "friction_amplitude_deg"),
+            "noise_deg": csv_number(r, "noise_deg"),
+            "loaded": (csv_number(r, "rpm") or 0.0) > 0,
             "group_mean": mean, "group_std": gsd, "n_group": r.get("n_group") or "",
             "block_periods": r.get("block_periods") or "",
         })
@@ -483,7 +485,11 @@ def write_campaign_page(processed: str | Path, html_path: str | Path,
                       {p.get("software_version") for p in predictions
                        if p.get("software_version")})
 
-    errors = [abs(r["flap_err_pct"]) for r in rows if r["flap_err_pct"] is not None]
+    # the summary's model error: points whose prediction converged, is stable and within
+    # the model's range (the others are marked in the table, not averaged)
+    errors = [abs(r["flap_err_pct"]) for r in rows
+              if r["flap_err_pct"] is not None and r["model_ok"]]
+    n_model_bad = sum(1 for r in rows if r["flap_err_pct"] is not None and not r["model_ok"])
     page = environment().get_template("campaign.html.j2").render(
         version=__version__,
         generated=generated_time(),
@@ -495,7 +501,7 @@ def write_campaign_page(processed: str | Path, html_path: str | Path,
         rotor_file=Path(rotor_file).name if rotor_file is not None else "",
         versions=versions, has_curves=bool(curve_rows),
         has_thrust=any(r["thrust_meas"] is not None for r in rows),
-        n_points=len(rows), n_compared=len(errors),
+        n_points=len(rows), n_compared=len(errors), n_model_bad=n_model_bad,
         median_error=float(np.median(errors)) if errors else None,
         max_error=max(errors) if errors else None,
         n_ok=sum(1 for r in rows if r["status"] == "ok"),

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import base64
 import datetime as _dt
+import math
 import os
 from typing import Any
 
@@ -92,6 +93,7 @@ def environment() -> jinja2.Environment:
     )
     env.filters["num"] = format_number
     env.filters["interval"] = format_interval
+    env.filters["fixed"] = format_fixed
     env.filters["sha"] = short_sha
     return env
 
@@ -129,7 +131,31 @@ def format_number(value: Any, digits: int = 4) -> str:
     return text.replace("e+0", "e").replace("e+", "e").replace("e-0", "e-")
 
 
-def format_interval(low: Any, high: Any, digits: int = 4) -> str:
+def format_fixed(value: Any, digits: int = 4, like: Any = None) -> str:
+    """Format a number to ``digits`` significant figures keeping trailing zeros (``0.2000``).
+
+    With ``like``, to the decimal places of ``like`` at ``digits`` significant figures: an
+    interval's bounds carry the decimals of their value (``0.3702 | 0.3700 – 0.3703``, not
+    ``0.37 – 0.3703``).  Outside 1e-4 … 1e6 (or for ``like`` there) as :func:`format_number`.
+
+    Parameters
+    ----------
+    value : Any
+        The number.
+    digits : int
+        Significant figures (of ``like`` when given).
+    like : Any, optional
+        The number whose decimal places to use.
+    """
+    number = finite_number(value)
+    ref = finite_number(like) if like is not None else number
+    if number is None or ref is None or not 1e-4 <= abs(ref) < 1e6:
+        return format_number(value, digits)
+    decimals = max(0, digits - 1 - math.floor(math.log10(abs(ref))))
+    return f"{number:.{decimals}f}"
+
+
+def format_interval(low: Any, high: Any, digits: int = 4, like: Any = None) -> str:
     """``"low – high"``, or ``"no finite interval"`` when a bound is missing or infinite.
 
     An interval bound never prints as 0 or blank in place of a missing value.
@@ -140,10 +166,14 @@ def format_interval(low: Any, high: Any, digits: int = 4) -> str:
         The interval's bounds.
     digits : int
         Significant figures.
+    like : float, optional
+        The interval's value: the bounds get its decimal places (:func:`format_fixed`).
     """
     lo, hi = finite_number(low), finite_number(high)
     if lo is None or hi is None or hi < lo:
         return "no finite interval"
+    if like is not None:
+        return f"{format_fixed(lo, digits, like)} – {format_fixed(hi, digits, like)}"
     return f"{format_number(lo, digits)} – {format_number(hi, digits)}"
 
 
@@ -214,7 +244,7 @@ def identified_view(row: dict[str, Any]) -> dict[str, Any]:
         out.update(value="" if value is None else format_number(value), interval="",
                    status="failed" if failed else STATUS_WORDS.get(column, "not identified"))
         return out
-    interval = format_interval(row.get("ci_low"), row.get("ci_high"))
+    interval = format_interval(row.get("ci_low"), row.get("ci_high"), like=value)
     status = "identified"
     lo, hi = finite_number(row.get("ci_low")), finite_number(row.get("ci_high"))
     if interval == "no finite interval":
@@ -223,7 +253,7 @@ def identified_view(row: dict[str, Any]) -> dict[str, Any]:
         status = "not identifiable"   # the 95 % interval is wider than the value itself ×2
     if column and column != "ok":
         status = STATUS_WORDS.get(column, column.replace("_", " "))
-    out.update(value=format_number(value), interval=interval, status=status)
+    out.update(value=format_fixed(value), interval=interval, status=status)
     return out
 
 

@@ -23,6 +23,11 @@ __all__ = ["campaign_summary", "flatten_parameters", "format_number", "rotor_sec
            "write_index"]
 
 
+def _count(n: int, noun: str) -> str:
+    """Return ``"1 record"`` / ``"3 records"``."""
+    return f"{n} {noun}{'' if n == 1 else 's'}"
+
+
 def _environment():  # kept for callers of the old private name
     return environment()
 
@@ -120,13 +125,15 @@ def campaign_summary(processed: str | Path, campaign_dir: str | Path | None = No
         table = read_csv(path)
         failed = sum(1 for r in table if (r.get("status") or "ok") != "ok")
         n_failed += failed
-        parts.append(f"{len(table)} {label} records" + (f" ({failed} failed)" if failed else ""))
+        parts.append(f"{_count(len(table), label + ' record')}"
+                     + (f" ({failed} failed)" if failed else ""))
     path = folder / "predictions.csv"
     if path.exists():
         table = read_csv(path)
         err = sum(1 for r in table if r.get("error"))
-        parts.append(f"{len(table)} model predictions" + (f" ({err} with an error or warning)"
-                                                          if err else ""))
+        parts.append(f"{_count(len(table), 'model prediction')}"
+                     + (f" ({len(table) - err} ok, {err} with an error or warning)"
+                        if err else ""))
     out = {"name": folder.name, "title": folder.name, "href": "", "summary": "; ".join(parts),
            "synthetic": False, "description": "", "error": "", "n_failed": n_failed}
     if campaign_dir is not None:

@@ -233,3 +233,24 @@ def test_a_series_whose_model_curve_was_refused_says_why(tmp_path):
     assert ("No configured model curve: the model refused every condition: voltage beyond "
             "the depoling limit.") in text
     assert "(dashed)" not in text                  # nothing identified: no dashed curve named
+
+
+def test_unconverged_predictions_are_marked_and_not_averaged(tmp_path):
+    """Found in review: model_ok was computed and never used; a bad prediction counted in the
+    median/largest model error like a good one."""
+    processed = _demo_campaign(tmp_path)
+    rows = list(csv.DictReader(open(processed / "predictions.csv", encoding="utf8")))
+    rows[2].update(flap_amplitude_deg="70.0", converged="false")
+    _write(processed / "predictions.csv", rows)
+    _write(processed / "ringdowns.csv", [
+        {"run_id": "rdl", "series": "loaded", "rpm": "450", "status": "ok",
+         "frequency_hz": "75", "zeta_moving_block": "0.3168", "zeta_std_bootstrap": "0.005",
+         "zeta_cross_check": "0.2543", "zeta_coulomb": "0.211",
+         "friction_amplitude_deg": "0.5", "noise_deg": "0.01"}])
+    page = tmp_path / "reports" / "demo.html"
+    write_campaign_page(processed, page, [])
+    text = page.read_text(encoding="utf8")
+    # r0, r1 agree to 2 % and 1.67 %: the third (+1067 %) is left out of the summary
+    assert "largest 2 %" in text and "1 more whose prediction did not converge" in text
+    assert "70&dagger;" in text
+    assert "0.3168*" in text and "biased by the hinge friction" in text

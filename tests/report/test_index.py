@@ -40,7 +40,7 @@ def test_campaign_summary_counts_failed_records(tmp_path):
     (folder / "ringdowns.csv").write_text("run_id,status\nr1,ok\n")
     summary = campaign_summary(folder)
     assert summary["name"] == "camp"
-    assert summary["summary"] == "3 response records (1 failed); 1 ring-down records"
+    assert summary["summary"] == "3 response records (1 failed); 1 ring-down record"
 
 
 def test_index_marks_synthetic_campaigns_and_errors(built_report):
@@ -49,3 +49,15 @@ def test_index_marks_synthetic_campaigns_and_errors(built_report):
     assert pages[0].name == "index.html"
     assert text.count('<span class="badge">synthetic</span>') == 3    # banner + 2 campaigns
     assert 'href="rig-small.html"' in text and "error: failed:" in text
+
+
+def test_identified_value_and_interval_share_their_decimals():
+    """Found in review: '0.3702 | 0.37 – 0.3703' and a measured 0.19998 shown as '0.2'."""
+    from smartrotor.report.html import format_fixed, format_interval, identified_view
+
+    assert format_fixed(0.19998) == "0.2000" and format_fixed(0.3702) == "0.3702"
+    assert format_interval(0.37001, 0.37031, like=0.3702) == "0.3700 – 0.3703"
+    v = identified_view({"parameter": "mu_no_bearing", "value": "0.3702", "ci_low": "0.37001",
+                         "ci_high": "0.37031", "status": "ok"})
+    assert (v["value"], v["interval"]) == ("0.3702", "0.3700 – 0.3703")
+    assert format_fixed(2.5e-7) == format_number(2.5e-7)          # outside 1e-4 ... 1e6
