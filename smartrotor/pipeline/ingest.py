@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from smartrotor._version import __version__
-from smartrotor.errors import ConfigError, RecordError, SmartrotorError
+from smartrotor.errors import ConfigError, InputError, RecordError, SmartrotorError
 from smartrotor.fileio import csv_cell, write_csv, write_json
 from smartrotor.records import quality as qc
 from smartrotor.records.calibration import calibrate
@@ -209,16 +209,26 @@ def analyse_response(
     res["analysis_frequency_hz"] = f_an
     ft = hm.tone(ch["flap"], fs, f_an, edges, N_REV, t0_s=t0)
     res.update(_tone_dict("flap", ft, 180.0 / math.pi, "deg", ref))
+    loads = []
     for name, unit in HUB_LOADS.items():
-        if name in ch:
-            res.update(_tone_dict(name, hm.tone(ch[name], fs, f_an, edges, N_REV, t0_s=t0), 1.0,
-                                  unit, ref))
+        if name not in ch:
+            continue
+        try:
+            res.update(_tone_dict(name, hm.tone(ch[name], fs, f_an, edges, N_REV, t0_s=t0),
+                                  1.0, unit, ref))
+            loads.append((name, unit))
+        except InputError as exc:
+            # an optional load channel too broken to analyse (e.g. NaN after 40 ms): the
+            # record's flap result stands, the load is not reported, the flag names it
+            label = labels.get(name, name)
+            flags.append(qc.Flag("nonfinite", label, f"load channel {label!r} not analysed: "
+                                 f"{exc}"))
     # --- noise floor of the harmonic estimates: the error bars of the report (issue #15) ---
     from smartrotor.signal.noise import tone_noise
     drive_phase_std = tone_noise(ch[drive_name], fs, f_an, edges, N_REV, t0_s=t0).phase_std_deg \
         if drive_name else 0.0
     for name, unit, scale in [("flap", "deg", 180.0 / math.pi), *((k, u, 1.0) for k, u in
-                                                                 HUB_LOADS.items())]:
+                                                                 loads)]:
         if name in ch:
             nz = tone_noise(ch[name], fs, f_an, edges, N_REV, t0_s=t0)
             res[f"{name}_amplitude_std_{unit}"] = nz.amplitude_std * scale
@@ -342,7 +352,6 @@ def _adc_range(cfg: CampaignConfig, record: Record, label: str) -> tuple[float, 
 def _calibration_flags(cfg: CampaignConfig, record: Record, raw: dict[str, np.ndarray],
                        units: dict[str, str], labels: dict[str, str]) -> list[qc.Flag]:
     """Monotonic calibrations over the ADC range (else over the samples), in input units."""
-    from smartrotor.errors import InputError
     from smartrotor.units import convert
 
     flags: list[qc.Flag] = []

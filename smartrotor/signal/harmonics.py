@@ -337,7 +337,11 @@ def dominant_frequency(
         coef, *_ = np.linalg.lstsq(basis, y, rcond=None)
         return -float(np.dot(basis @ coef, y))
 
-    return _golden(power, f0 - sample_rate_hz / n, f0 + sample_rate_hz / n)
+    # within one bin of the peak and never outside the band searched (a drift dominating the
+    # lowest bins took the search below 0 Hz)
+    lo_f = max(f0 - sample_rate_hz / n, float(freqs[band][0]))
+    hi_f = min(f0 + sample_rate_hz / n, float(freqs[band][-1]))
+    return _golden(power, lo_f, hi_f) if hi_f > lo_f else f0
 
 
 def _golden(fun, a: float, b: float, tol: float = 1e-10, max_iter: int = 80) -> float:  # noqa: ANN001

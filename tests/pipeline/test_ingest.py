@@ -140,3 +140,22 @@ def test_a_bench_ringdown_that_is_not_one_damped_mode_is_flagged(extra, flagged)
         assert identification_use("ok", flags)[0] is False
     else:
         assert res["zeta_moving_block"] == pytest.approx(z, rel=0.05)
+
+
+def test_an_optional_load_channel_too_broken_to_analyse_does_not_fail_the_flap():
+    """Found by fuzzing: a thrust channel NaN after 40 ms failed the record with an error
+    naming the flap channel. Reference: the flap tone of the record (2 deg at 10 Hz)."""
+    from smartrotor.pipeline.ingest import analyse_response
+
+    fs = 1000.0
+    t = np.arange(4000) / fs
+    thrust = 20 + np.sin(2 * np.pi * 10 * t)
+    thrust[40:] = np.nan
+    ch = {"flap": np.radians(2.0) * np.sin(2 * np.pi * 10 * t + 0.3),
+          "drive": 50 * np.sin(2 * np.pi * 10 * t), "thrust": thrust}
+    res, flags = analyse_response(ch, fs, 0.0, {"rpm": 0, "excitation_hz": 10}, 5,
+                                  {"flap": "Hall", "drive": "Drive", "thrust": "Thr"})
+    assert res["flap_amplitude_deg"] == pytest.approx(2.0, rel=1e-6)
+    assert "thrust_amplitude_N" not in res
+    bad = [f for f in flags if f.channel == "Thr"]
+    assert bad and not bad[0].fatal and "not analysed" in bad[0].message

@@ -301,3 +301,18 @@ def test_a_decay_of_tiny_amplitude_is_analysed():
     y = 1e-12 * np.exp(-z * 2 * np.pi * f * t) * np.cos(2 * np.pi * f * t)
     r = ringdown(y, fs, n_bootstrap=10)
     assert r.zeta == pytest.approx(z, rel=0.02)
+
+
+def test_a_decay_on_a_drifting_sensor_with_the_drive_mapped_is_analysed():
+    """Found by fuzzing: a 0.2 units/s drift dominated the lowest bins after the cut and the
+    decay was refused with a negative 'dominant frequency'. Reference: ζ = 0.02 of the signal."""
+    from smartrotor.signal.damping import ringdown
+
+    fs, tc, z, f = 2000.0, 0.5, 0.02, 20.0
+    t = np.arange(int(fs * 3.0)) / fs
+    sig = z * 2 * np.pi * f / np.sqrt(1 - z * z)
+    y = np.where(t < tc, 1.0, np.exp(-sig * (t - tc))) * np.cos(2 * np.pi * f * t)
+    y = y + 0.2 * t + np.random.default_rng(0).normal(0, 1e-3, t.size)
+    drive = np.where(t < tc, np.sin(2 * np.pi * f * t), 0.0)
+    r = ringdown(y, fs, drive=drive, n_bootstrap=10)
+    assert r.frequency_hz == pytest.approx(f, rel=0.01) and r.zeta == pytest.approx(z, rel=0.1)

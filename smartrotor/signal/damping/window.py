@@ -90,7 +90,11 @@ def free_decay_window(
     seg = y[cut:] - offset
     if seg.size < 16:
         raise InputError("the drive is never cut: no free decay in the record")
-    f0 = dominant_frequency(seg, sample_rate_hz, hann=False)
+    # the frequency of the decay without a linear drift of the sensor (which would dominate
+    # the lowest bins and read as "no oscillation")
+    k = np.arange(seg.size, dtype=float)
+    f0 = dominant_frequency(seg - np.polyval(np.polyfit(k, seg, 1), k), sample_rate_hz,
+                            hann=False)
     if not (np.isfinite(f0) and f0 * seg.size / sample_rate_hz >= 2.0):
         # e.g. a rubbing joint that holds the response from the cut on
         raise InputError(f"no oscillation after the drive is cut (dominant frequency {f0:.3g} "
