@@ -172,13 +172,22 @@ def schema_problems(instance: Any, schema_name: str, file: str,
     errors = sorted(validator.iter_errors(instance),
                     key=lambda e: [str(p) for p in e.absolute_path])
     out = []
+    seen: set[str] = set()
     for err in errors:
         key = "/".join(str(p) for p in err.absolute_path)
         if err.validator == "required":      # name the property that is missing
             missing = re.match(r"^'([^']+)' is a required property", err.message)
             if missing:
                 key = f"{key}/{missing.group(1)}" if key else missing.group(1)
-        out.append(Problem(file, line, key or "(top level)", err.message))
+        if key and key in seen:              # one problem per key (an if/then repeats it)
+            continue
+        seen.add(key)
+        message = err.message
+        types = err.validator_value if err.validator == "type" else None
+        if types == "boolean" or (isinstance(types, list) and "boolean" in types):
+            message = (f"{err.instance!r} is not a yes/no value (true/false, yes/no, y/n, 1/0, "
+                       "on/off)")
+        out.append(Problem(file, line, key or "(top level)", message))
     return out
 
 
@@ -436,6 +445,19 @@ def load_campaign(folder: str | Path) -> CampaignConfig:
                                      f"{', '.join(map(str, channels))}): its {section} applies "
                                      "to nothing (a typo?)", fatal=False)
                              for k in entries if k not in channels]
+        # a calibration is keyed by canonical name: one for no mapped channel is not applied
+        mapped = {str(v) for v in channels.values()}
+        calibration = data.get("calibration")
+        if isinstance(calibration, dict):
+            for k in calibration:
+                used = any(m.startswith("balance_") for m in mapped) if k == "balance" \
+                    else k in mapped
+                if not used:
+                    warnings.append(Problem(
+                        where, None, f"calibration/{k}",
+                        f"calibration of {k!r}, but no channel of 'channels' is mapped to it "
+                        f"(mapped: {', '.join(sorted(mapped))}): it applies to nothing (a "
+                        "typo?)", fatal=False))
     given = data.get("name")
     if given is not None and str(given) != folder.name:
         warnings.append(Problem(where, None, "name",
@@ -623,10 +645,6 @@ def row_problems(row: dict[str, Any], file: str, line: int | None = None) -> lis
     if isinstance(run_id, str) and _NAME.match(run_id) and (why := name_problem(run_id)):
         problems.append(Problem(file, line, "run_id", f"run_id {run_id[:40]!r}"
                                 f"{'...' if len(run_id) > 40 else ''} is not usable: {why}"))
-    extra = [k for k in row if k is not None and k not in RUNSHEET_COLUMNS]
-    for key in extra:
-        problems.append(Problem(file, line, key, "unknown run-sheet column (ignored)",
-                                fatal=False))
     return problems
 
 
@@ -679,6 +697,16 @@ def runsheet_problems(folder: str | Path) -> tuple[list[tuple[int, dict[str, Any
         return [], [Problem(where, 1, ", ".join(twice),
                             f"the header names the column(s) {', '.join(twice)} twice")]
     problems: list[Problem] = []
+    # columns the pipeline does not know: said once, on the header line; a column without a
+    # name whose cells are all blank (a spreadsheet's trailing empty columns) is no problem
+    for key in dict.fromkeys(c for c in header if c not in RUNSHEET_COLUMNS):
+        if not str(key or "").strip():
+            if any(str(row.get(key) or "").strip() for _, row in lines):
+                problems.append(Problem(where, 1, None, "a column without a name in the header "
+                                        "holds values (ignored)", fatal=False))
+            continue
+        problems.append(Problem(where, 1, key, "unknown run-sheet column (ignored; columns: "
+                                f"{', '.join(RUNSHEET_COLUMNS)})", fatal=False))
     for i, row in lines:
         problems += row_problems(row, where, i)
         if isinstance(row.get("file"), str) and row["file"]:

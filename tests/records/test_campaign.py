@@ -311,3 +311,31 @@ def test_run_ids_differing_in_case_and_two_names_of_one_record_are_repeats(campa
     repeats = cp.repeated_rows(lines, campaign)
     assert [(i, key) for i, key, _ in repeats] == [(8, "run_id"), (9, "file")], repeats
     assert "case does not count" in repeats[0][2] and "line 2" in repeats[1][2]
+
+
+def test_spreadsheet_columns_and_odd_flags_are_said_once_and_plainly(campaign):
+    """Found by fuzzing: Excel's trailing empty columns gave a nameless 'unknown column' warning
+    on every row; a bad bearing value was reported twice without saying what is accepted."""
+    path, header, rows = _sheet(campaign)
+    k = header.split(",").index("bearing")
+    first = rows[0].split(",")
+    first[k] = "Ja"
+    path.write_text("\n".join([header + ",extra,,", ",".join(first) + ",1,,",
+                               *(r + ",2,," for r in rows[1:])]) + "\n")
+    _, problems = cp.runsheet_problems(campaign)
+    extra = [p for p in problems if "unknown run-sheet column" in p.message]
+    assert [(p.line, p.key, p.fatal) for p in extra] == [(1, "extra", False)]
+    assert not [p for p in problems if "without a name" in p.message]
+    bearing = [p for p in problems if p.key == "bearing"]
+    assert len(bearing) == 1 and "yes/no" in bearing[0].message and bearing[0].line == 2
+
+
+def test_a_calibration_for_no_mapped_channel_is_said(campaign):
+    """Found by fuzzing: a calibration of an unmapped channel was silently ignored."""
+    path = campaign / "campaign.yaml"
+    text = path.read_text()
+    path.write_text(text.replace("calibration:\n", "calibration:\n  thrust:\n    gain: 2.0\n"
+                                 "    input_unit: V\n    unit: N\n", 1))
+    warnings = [p for p in cp.load_campaign(campaign).warnings if p.key == "calibration/thrust"]
+    assert len(warnings) == 1 and not warnings[0].fatal and "applies to nothing" in \
+        warnings[0].message
