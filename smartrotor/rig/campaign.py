@@ -112,9 +112,11 @@ def make_rig_campaign(folder: str | Path, rotor: Rotor | str, responses: list[Ma
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     rng = np.random.default_rng(seed)
+    n_loaded = sum(1 for r in ringdowns if float(r.get("rpm", 0.0)) > 0)
+    loaded_text = f" and {n_loaded} with the hinge loaded (rpm > 0)" if n_loaded else ""
     text = description or (f"Virtual-rig campaign of the {rot.name} rotor {fac['label']}: "
-                           f"{len(responses)} response records and {len(ringdowns)} bench "
-                           "ring-downs.")
+                           f"{len(responses)} response records, {len(ringdowns) - n_loaded} "
+                           f"bench ring-downs{loaded_text}.")
     (folder / "campaign.yaml").write_text(
         campaign_yaml(folder.name, fs if all(float(r.get("fs", fs)) == fs for r in ringdowns)
                       else None, seed, header=RIG_HEADER.format(script=script),

@@ -6,7 +6,7 @@ name: rig-froude-hover
 synthetic: true
 generator: "smartrotor.rig.campaign (seed 11)"
 description: >-
-  Virtual-rig campaign of the froude rotor on the hover stand: 11 response records and 5 bench ring-downs.
+  Virtual-rig campaign of the froude rotor on the hover stand: 11 response records, 3 bench ring-downs and 2 with the hinge loaded (rpm > 0).
 facility: hover_stand
 rotor: froude
 min_revolutions: 5
