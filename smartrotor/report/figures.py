@@ -349,8 +349,14 @@ def spectrum_figure(title: str, freq_hz: np.ndarray, amp_deg: np.ndarray,
         style = ({"color": "#c62828", "ls": "-", "lw": 1.2} if m["kind"] == "drive"
                  else {"color": "#1f4e79", "ls": ":", "lw": 1.0})
         ax.axvline(m["hz"], **style)
-        ax.text(m["hz"], top + 0.3, m["label"], rotation=90, ha="center", va="bottom",
-                fontsize=7, color=style["color"])
+        if m["kind"] == "drive":      # a long label: across, beside its line, inside the axes
+            right = m["hz"] > 0.7 * f_max
+            ax.text(m["hz"] + (-0.01 if right else 0.01) * f_max, top + 1.1, m["label"],
+                    ha="right" if right else "left", va="center", fontsize=7,
+                    color=style["color"])
+        else:
+            ax.text(m["hz"], top + 0.3, m["label"], rotation=90, ha="center", va="bottom",
+                    fontsize=7, color=style["color"])
     lo, hi = math.log10(floor) - 0.3, top + 1.6
     ax.set_ylim(lo, hi)
     decades = np.arange(math.ceil(lo), math.floor(hi) + 1)

@@ -204,12 +204,17 @@ def markers(rpm: float | None, drive_hz: float | None, n_rev: int = 10,
         Label of the drive line.
     """
     out: list[dict[str, Any]] = []
+    harmonic = None
+    if rpm and rpm > 0 and drive_hz and drive_hz > 0:
+        n = round(drive_hz / (rpm / 60.0))
+        if 1 <= n <= n_rev and abs(drive_hz - n * rpm / 60.0) < 0.01 * rpm / 60.0:
+            harmonic = n          # one line, one label (they overprinted)
     if rpm and rpm > 0:
         out += [{"hz": n * rpm / 60.0, "label": f"{n}P", "kind": "nrev"}
-                for n in range(1, n_rev + 1)]
+                for n in range(1, n_rev + 1) if n != harmonic]
     if drive_hz and drive_hz > 0:
-        out.append({"hz": drive_hz, "label": f"{drive_label} {drive_hz:.4g} Hz",
-                    "kind": "drive"})
+        out.append({"hz": drive_hz, "label": f"{drive_label} {drive_hz:.4g} Hz"
+                    + (f" ({harmonic}P)" if harmonic else ""), "kind": "drive"})
     return out
 
 

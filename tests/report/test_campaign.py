@@ -254,3 +254,13 @@ def test_unconverged_predictions_are_marked_and_not_averaged(tmp_path):
     assert "largest 2 %" in text and "1 more whose prediction did not converge" in text
     assert "70&dagger;" in text
     assert "0.3168*" in text and "biased by the hinge friction" in text
+
+
+def test_a_drive_on_a_rotor_harmonic_is_one_marker():
+    """Found in review: '3P' and 'drive 45 Hz' overprinted on the spectrum."""
+    from smartrotor.report.records import markers
+
+    mk = markers(900.0, 45.0)
+    assert [m["label"] for m in mk if m["kind"] == "drive"] == ["drive 45 Hz (3P)"]
+    assert "3P" not in [m["label"] for m in mk] and len(mk) == 10
+    assert len(markers(900.0, 46.0)) == 11           # between harmonics: both kept
