@@ -248,8 +248,8 @@ def analyse_response(
 
 def analyse_ringdown(
     ch: dict[str, np.ndarray], fs: float, row: dict[str, Any],
-    phase_reference: str | None = None, t0: float = 0.0,
-    labels: dict[str, str] | None = None,
+    phase_reference: str | None = None, labels: dict[str, str] | None = None,
+    pulse: tuple[np.ndarray, float, float, str] | None = None,
 ) -> tuple[dict[str, Any], list[qc.Flag]]:
     """Damping analysis of a free-decay record (flap in rad).
 
@@ -270,10 +270,11 @@ def analyse_ringdown(
         The run-sheet row.
     phase_reference : str, optional
         Canonical drive channel whose cut starts the decay.
-    t0 : float
-        Time of the first sample [s].
     labels : dict of str, optional
         File channel name of each canonical channel (for messages).
+    pulse : tuple, optional
+        The record's 1/rev pulse, if it has one: samples, sample rate [Hz], time of the first
+        sample [s] and the file's channel name.
 
     Returns
     -------
@@ -290,17 +291,17 @@ def analyse_ringdown(
     flags: list[qc.Flag] = []
     rpm = float(row.get("rpm") or 0.0)
     measured = None
-    if "once_per_rev" in ch:
-        pulse = labels.get("once_per_rev", "once_per_rev")
-        e = hm.pulse_edges(ch["once_per_rev"], fs, t0)
+    if pulse is not None:
+        samples, fs_pulse, t0_pulse, name = pulse
+        e = hm.pulse_edges(samples, fs_pulse, t0_pulse)
         if rpm > 0:
             measured = hm.rotor_speed_rpm(e) if e.size >= 2 else None
             irr = hm.pulse_irregularity(e) if e.size >= 2 else float("inf")
             # a ring-down lasts a few revolutions: their number is not judged
-            flags += qc.check_pulse(e.size, irr, pulse, max(e.size - 1, 0), 1, rpm, measured)
+            flags += qc.check_pulse(e.size, irr, name, max(e.size - 1, 0), 1, rpm, measured)
         elif e.size - 1 >= qc.DEFAULT_MIN_REVOLUTIONS \
                 and hm.pulse_irregularity(e) <= qc.PULSE_IRREGULAR_WARN:
-            flags.append(qc.Flag("rpm_mismatch", pulse,
+            flags.append(qc.Flag("rpm_mismatch", name,
                                  f"run sheet rpm 0, but the 1/rev pulse shows {e.size - 1} "
                                  f"regular revolutions at {hm.rotor_speed_rpm(e):.5g} rpm", True))
         if any(f.fatal for f in flags):
@@ -328,10 +329,16 @@ def analyse_ringdown(
     }
     if measured is not None:
         res["measured_rpm"] = measured
-    if rpm == 0 and r.cross_check is not None:
+    if rpm == 0:
+        win = r.window
+        first = ch["flap"][win.start:win.start + max(2, int(fs / max(r.frequency_hz, 1e-9)))]
+        snr = float(np.max(np.abs(first - win.offset))) / win.noise \
+            if first.size and win.noise > 0 else float("inf")
         flags += qc.check_ringdown_cross_check(
-            r.zeta, r.cross_check.zeta, r.zeta_std_bootstrap, r.frequency_hz,
-            r.cross_check.frequency_hz, labels.get("flap", "flap"))
+            r.zeta, r.cross_check.zeta if r.cross_check else float("nan"),
+            r.zeta_std_bootstrap, r.frequency_hz,
+            r.cross_check.frequency_hz if r.cross_check else float("nan"), win.frequency_hz,
+            snr, labels.get("flap", "flap"))
     return res, flags
 
 
@@ -436,11 +443,12 @@ def process_run(
         if test == "response" and float(row["rpm"]) > 0:
             required.add("once_per_rev")
         _raw, units, labels, f = map_channels(full, cfg, required)
+        pulse_label = None
         if test == "ringdown":  # a ring-down needs only the flap (the drive, 1/rev if mapped)
             keep = {"flap", *DRIVES}
             f = [x for x in f if x.code != "missing_channel" or x.channel in required
                  or cfg.channel_map.get(x.channel) in keep]
-            keep.add("once_per_rev")        # measured if the record has it, never missed
+            pulse_label = labels.get("once_per_rev")
             labels = {k: v for k, v in labels.items() if k in keep}
             units = {k: v for k, v in units.items() if k in keep}
         flags += f
@@ -457,6 +465,16 @@ def process_run(
         inv = {v: k for k, v in labels.items()}
         raw = {inv[k]: v for k, v in record.channels.items()}
         flap_key = labels.get("flap")
+        pulse = None
+        if test == "ringdown" and pulse_label is not None:
+            # the 1/rev pulse of a ring-down, read on its own (its rate, length and state are
+            # its own; a stopped rotor's constant line is no fault): only its edges are used
+            try:
+                alone = full.select([pulse_label])
+                pulse = (alone.channels[alone.resolve(pulse_label)], alone.sample_rate_hz,
+                         alone.t0_s, pulse_label)
+            except (RecordError, KeyError):
+                pulse = None
         if test == "ringdown" and flap_key and "resampled" in record.info[flap_key].time_source:
             flags.append(qc.Flag("mixed_rates", flap_key,
                                  f"the flap channel {flap_key!r} of a ring-down would be "
@@ -498,7 +516,7 @@ def process_run(
                                           min_revs, labels, cfg.phase_reference)
             else:
                 res, f = analyse_ringdown(data, record.sample_rate_hz, row, cfg.phase_reference,
-                                          t0=record.t0_s, labels=labels)
+                                          labels=labels, pulse=pulse)
         except InputError as exc:
             chan = labels.get("flap", "flap")
             raise RecordError(_named(exc, source, f"channel {chan!r} ({test})")) from exc

@@ -53,10 +53,12 @@ rpm_mismatch                yes*   measured rpm vs run sheet: > 2 % warning, > 5
                                    fatal for a run sheet's rpm 0 when the 1/rev pulse shows
                                    ``min_revolutions`` regular revolutions
 drive_frequency_mismatch    yes*   drive frequency vs ``excitation_hz``: > 1 % warning, > 5 % fatal
-ringdown_not_single_mode    no**   a bench ring-down (rpm 0) whose moving-block ζ or frequency
-                                   differs from the matrix-pencil cross-check's by more than 15 %
-                                   (and 4 bootstrap σ) or 5 %: a second mode, a tone (mains hum)
-                                   or a drive not cut off (**excluded from identification)
+ringdown_not_single_mode    no**   a bench ring-down (rpm 0) whose zero crossings are more than
+                                   5 % off the decay's spectral peak, or whose moving-block ζ
+                                   differs from the matrix pencil's at the same frequency by more
+                                   than 25 % (and 4 bootstrap σ; decay 30x the noise): a second
+                                   mode, a tone (mains hum) or a drive not cut off (**excluded
+                                   from identification)
 voltage_mismatch            no**   drive amplitude vs ``voltage_rms`` (and ``ac_bias``) > 5 %
                                    (**excluded from identification); fatal beyond 50 %, and
                                    when the run sheet says 0 V and the drive carries over 1 V
@@ -441,32 +443,48 @@ def check_pulse(n_edges: int, irregularity: float, channel: str, n_revs: int,
 
 
 #: largest relative difference of the moving-block ζ from the matrix pencil's on a bench
-#: ring-down (bundled campaigns: <= 2.7 %; a second mode or a 2 % hum: 35-50 %)
-ZETA_CROSS_CHECK_TOLERANCE = 0.15
-#: ... and of the decay frequencies (bundled campaigns: <= 1.5 %)
+#: ring-down (bundled campaigns: <= 2.7 %; a second mode or a drive not cut off: 35-70 %)
+ZETA_CROSS_CHECK_TOLERANCE = 0.25
+#: largest relative difference of the zero-crossing frequency from the decay's spectral peak
+#: (bundled campaigns: <= 1.5 %; a 2 % mains hum: 50 %)
 FREQUENCY_CROSS_CHECK_TOLERANCE = 0.05
+#: least ratio of the decay's first amplitude to the noise for the pencil to judge the moving
+#: block (below, the pencil's own scatter, 33 % rms at 10, exceeds the tolerance)
+CROSS_CHECK_MIN_SNR = 30.0
 
 
 def check_ringdown_cross_check(zeta: float, zeta_check: float, zeta_std: float,
-                               f_hz: float, f_check_hz: float, channel: str) -> list[Flag]:
-    """Moving-block ζ and frequency of a bench ring-down against the matrix-pencil cross-check.
+                               f_hz: float, f_check_hz: float, f_spectral_hz: float,
+                               snr: float, channel: str) -> list[Flag]:
+    """Moving-block ζ and frequency of a bench ring-down against independent estimates.
 
-    Both assume one viscously damped mode; a second mode, a tone or a forced remainder bends
-    the moving block's envelope (ζ 35-50 % off, bootstrap spread unchanged) and shifts its
-    zero crossings, while the pencil fits several exponentials and keeps the dominant one.
+    The moving block and the matrix pencil both assume one viscously damped mode.  A tone
+    (mains hum) or a second mode moves the zero crossings the moving block runs at away from
+    the decay's spectral peak; a second mode or a forced remainder bends its envelope (ζ
+    35-70 % off, bootstrap spread unchanged) while the pencil, which fits several
+    exponentials, keeps the dominant mode.  The ζ comparison is made only where the pencil is
+    a witness: the decay well above the noise (``snr``) and the pencil at the moving block's
+    frequency (else it found another pole, which says nothing of the moving block).
     """
-    values = (zeta, zeta_check, f_hz, f_check_hz)
-    if not all(isinstance(v, float | int) and math.isfinite(v) for v in values):
-        return []
-    std = zeta_std if math.isfinite(zeta_std) else 0.0
-    dz = abs(zeta - zeta_check)
-    df = abs(f_hz - f_check_hz) / max(abs(f_check_hz), 1e-300)
-    if dz > max(ZETA_CROSS_CHECK_TOLERANCE * abs(zeta_check), 4.0 * std) \
-            or df > FREQUENCY_CROSS_CHECK_TOLERANCE:
+    def finite(*values: float) -> bool:
+        return all(isinstance(v, float | int) and math.isfinite(v) for v in values)
+
+    if finite(f_hz, f_spectral_hz) and f_spectral_hz > 0 \
+            and abs(f_hz - f_spectral_hz) > FREQUENCY_CROSS_CHECK_TOLERANCE * f_spectral_hz:
         return [Flag("ringdown_not_single_mode", channel,
-                     f"moving block ζ {zeta:.4g} at {f_hz:.5g} Hz, matrix pencil ζ "
-                     f"{zeta_check:.4g} at {f_check_hz:.5g} Hz: not one damped mode (a second "
-                     "mode, a tone such as mains hum, or the drive not cut off?)")]
+                     f"zero crossings at {f_hz:.5g} Hz, the decay's spectral peak at "
+                     f"{f_spectral_hz:.5g} Hz: not one damped mode (a tone such as mains hum, "
+                     "or a second mode?)")]
+    if not finite(zeta, zeta_check, f_hz, f_check_hz, snr) or snr < CROSS_CHECK_MIN_SNR:
+        return []
+    if abs(f_check_hz - f_hz) > 0.02 * f_hz:
+        return []
+    std = zeta_std if finite(zeta_std) else 0.0
+    if abs(zeta - zeta_check) > max(ZETA_CROSS_CHECK_TOLERANCE * abs(zeta_check), 4.0 * std):
+        return [Flag("ringdown_not_single_mode", channel,
+                     f"moving block ζ {zeta:.4g}, matrix pencil ζ {zeta_check:.4g} at the same "
+                     f"{f_hz:.5g} Hz: not one damped mode (a second mode, or the drive not cut "
+                     "off?)")]
     return []
 
 

@@ -151,7 +151,9 @@ def format_fixed(value: Any, digits: int = 4, like: Any = None) -> str:
     ref = finite_number(like) if like is not None else number
     if number is None or ref is None or not 1e-4 <= abs(ref) < 1e6:
         return format_number(value, digits)
-    decimals = max(0, digits - 1 - math.floor(math.log10(abs(ref))))
+    # the decimals of the value as rounded (0.99996 -> 1.000, not 1.0000)
+    rounded = float(f"{abs(ref):.{digits}g}")
+    decimals = max(0, digits - 1 - math.floor(math.log10(rounded)))
     return f"{number:.{decimals}f}"
 
 

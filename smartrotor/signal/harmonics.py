@@ -25,15 +25,58 @@ from smartrotor.errors import InputError
 SMOOTH_REVS = 31
 
 
+def _pulse_levels(y: np.ndarray, min_contrast: float) -> tuple[float, float, bool] | None:
+    """Idle and pulse levels of a pulse train, and whether it is active-low (None: no train).
+
+    The 2nd and 99.8th percentiles (robust to a spike; a pulse is the shorter state, so a
+    train high more than half the time is inverted) for pulses of 2 % of a revolution and more.
+    A narrower pulse leaves both percentiles on the idle level: then the idle level is the
+    median, the pulse samples those more than 8 robust σ from it on the side that has more of
+    them (an active-low open-collector sensor's are below), and the pulse level their median.
+    """
+    def noise_of(values: np.ndarray) -> float:
+        return float(1.4826 * np.median(np.abs(values - np.median(values)))) if values.size \
+            else 0.0
+
+    lo, hi = (float(v) for v in np.percentile(y, [2.0, 99.8]))
+    inverted = bool(np.mean(y > 0.5 * (lo + hi)) > 0.5)
+    if inverted:
+        lo, hi = -hi, -lo
+    span = hi - lo
+    yy = -y if inverted else y
+    # two levels, not the spread of one: few samples between them (the edges only; a noise
+    # band between its own percentiles holds most of them)
+    between = float(np.mean((yy > lo + 0.3 * span) & (yy < lo + 0.7 * span))) if span > 0 \
+        else 1.0
+    if span > 0 and span >= min_contrast * noise_of(yy[yy < lo + 0.5 * span]) \
+            and between < 0.05:
+        return lo, hi, inverted
+    med = float(np.median(y))
+    sigma = noise_of(y)
+    threshold = max(8.0 * sigma, 1e-12 * float(np.max(np.abs(y))))
+    up, down = y > med + threshold, y < med - threshold
+    inverted = int(down.sum()) > int(up.sum())
+    beyond = (-y[down] if inverted else y[up])
+    if beyond.size < 2:
+        return None
+    lo = -med if inverted else med
+    hi = float(np.median(beyond))
+    span = hi - lo
+    if span <= 0 or span < min_contrast * sigma:
+        return None
+    return lo, hi, inverted
+
+
 def pulse_edges(
     pulse: np.ndarray, sample_rate_hz: float, t0_s: float = 0.0, min_contrast: float = 8.0
 ) -> np.ndarray:
     """Find the times of the rising edges of a 1/rev pulse train [s].
 
-    The idle level is the median (a pulse is the shorter state: active-high if high less than
-    half the time, otherwise the signal is inverted first, as for an active-low open-collector
-    sensor), the pulse level the median of the samples beyond half-way to the farther extreme;
-    so a pulse of any width finds both.  Edges are found with hysteresis
+    The two levels are the 2nd and 99.8th percentiles (a pulse is the shorter state: active-high
+    if high less than half the time, otherwise the signal is inverted first); for a pulse
+    narrower than 2 % of a revolution, active-high or active-low (an open-collector sensor),
+    the median and the median of the samples far from it (:func:`_pulse_levels`).  Edges are
+    found with hysteresis
     (40 % / 60 % of the level difference) and located to a fraction of a sample by linear
     interpolation of the 50 % crossing.
 
@@ -56,20 +99,13 @@ def pulse_edges(
     y = np.asarray(pulse, dtype=float)
     if y.size < 4 or not np.all(np.isfinite(y)):
         return np.empty(0)
-    # the idle level is the median (a pulse is the shorter state); the pulse level is the
-    # median of the samples beyond half-way to the farther extreme -- percentiles (2nd and
-    # 99.8th) both fell on the idle level for a pulse shorter than 2 % (or 0.2 %) of a rev
-    lo = float(np.median(y))
-    if lo - float(np.min(y)) > float(np.max(y)) - lo:      # active-low: pulses below idle
-        y = -y
-        lo = -lo
-    top = float(np.max(y))
-    hi = float(np.median(y[y >= lo + 0.5 * (top - lo)]))
-    span = hi - lo
-    low_part = y[y < lo + 0.5 * span]
-    noise = 1.4826 * np.median(np.abs(low_part - np.median(low_part))) if low_part.size else 0.0
-    if span <= 0 or span < min_contrast * noise:
+    levels = _pulse_levels(y, min_contrast)
+    if levels is None:
         return np.empty(0)
+    lo, hi, inverted = levels
+    if inverted:
+        y = -y
+    span = hi - lo
     mid = lo + 0.5 * span
     state = np.full(y.size, np.nan)
     state[y > lo + 0.6 * span] = 1.0
@@ -417,8 +453,9 @@ def tone_basis(t: np.ndarray, finite: np.ndarray, sample_rate_hz: float, t0_s: f
         Columns: constant, cos/sin of each tone component, cos/sin of each n/rev kept.
     lines : list of float
         Frequencies of the fitted lines as sampled, in [0, fs/2] [Hz] (tone components, then
-        the n/rev kept).  A component that would alias within one resolution bin of another
-        line, of 0 Hz or of fs/2 is left out.
+        the n/rev kept).  A component that would alias onto another line, 0 Hz or fs/2
+        (within 0.01 of a resolution bin: collinear) is left out, and an n/rev within a bin
+        of a tone component.
 
     Raises
     ------
@@ -447,19 +484,21 @@ def tone_basis(t: np.ndarray, finite: np.ndarray, sample_rate_hz: float, t0_s: f
         """Return the frequency a sampled line of ``f`` shows, in [0, fs/2]."""
         return abs((f + nyquist) % sample_rate_hz - nyquist)
 
-    if alias(frequency_hz) < resolution or nyquist - alias(frequency_hz) < resolution \
-            or frequency_hz > nyquist:
+    if alias(frequency_hz) < 0.01 * resolution or nyquist - alias(frequency_hz) < 0.01 * \
+            resolution or frequency_hz > nyquist:
         raise InputError(f"the tone at {frequency_hz:.6g} Hz is not measurable at "
                          f"{sample_rate_hz:.6g} samples/s (at or beyond the Nyquist frequency "
                          f"{nyquist:.6g} Hz, or aliased onto 0 Hz)")
     # lines already in the model, as sampled: the constant (0 Hz) and the Nyquist frequency,
-    # where a sine column vanishes; a component falling within one resolution bin of one of
-    # them (an overtone 3f at fs/4 aliases onto f, 2f at fs/3 onto f, 3f at fs/3 onto 0 Hz)
-    # would split its line with it
+    # where a sine column vanishes; a component aliasing onto one of them (an overtone 3f at
+    # fs/4 onto f, 2f at fs/3 onto f, 3f at fs/3 onto 0 Hz) would split its line with it.
+    # Only the (nearly) collinear are left out: lines a fraction of a bin apart are still told
+    # apart by the least-squares fit (2f of 333.36 Hz at 1 kHz, 0.3 bin from f: dropping it
+    # biased the tone by 23 %)
     taken = [0.0, nyquist]
 
     def free(f: float) -> bool:
-        return min(abs(alias(f) - g) for g in taken) >= resolution
+        return min(abs(alias(f) - g) for g in taken) >= 0.01 * resolution
 
     cols = [np.ones_like(tt)]
     tone_freqs = []
@@ -475,7 +514,9 @@ def tone_basis(t: np.ndarray, finite: np.ndarray, sample_rate_hz: float, t0_s: f
         rotor_hz = rotor_speed_rpm(edges) / 60.0
         p = psi[keep]
         for n in range(1, n_rev + 1):
-            if not free(n * rotor_hz):
+            # an n/rev within a bin of a tone component: the tone stands for it
+            if min(abs(n * rotor_hz - f) for f in tone_freqs) < resolution \
+                    or not free(n * rotor_hz):
                 continue
             taken.append(alias(n * rotor_hz))
             cols += [np.cos(n * p), np.sin(n * p)]

@@ -159,3 +159,56 @@ def test_an_optional_load_channel_too_broken_to_analyse_does_not_fail_the_flap()
     assert "thrust_amplitude_N" not in res
     bad = [f for f in flags if f.channel == "Thr"]
     assert bad and not bad[0].fatal and "not analysed" in bad[0].message
+
+
+@pytest.mark.parametrize("resample", [False, True])
+def test_a_ringdowns_pulse_channel_at_its_own_rate_does_not_fail_it(campaign, tmp_path,
+                                                                    resample):
+    """Found in review: with the 1/rev read beside the flap, a ring-down whose stopped 1/rev
+    line was logged at twice the rate failed (mixed rates; with resample: the flap resampled).
+    Reference: the same record without the pulse channel (ok, the same ζ)."""
+    from record_cases import channels, edit, run
+
+    from smartrotor.records.registry import read_record
+    from smartrotor.records.writers import write_tdms
+
+    path = campaign / "records" / "rd2.tdms"
+    before = run(campaign, tmp_path / "a", "rd2")
+    rec = read_record(path)
+    units = {k.rsplit("/", 1)[-1]: u for k, u in rec.units.items()}
+    ch, fs = channels(path)
+    path.unlink()
+    ch["OncePerRev"] = np.zeros(2 * len(ch["Hall"]))
+    units["OncePerRev"] = "V"
+    write_tdms(path, ch, fs, units, rates={"OncePerRev": 2 * fs})
+    if resample:
+        edit(campaign / "campaign.yaml", "min_revolutions: 5\n",
+             "min_revolutions: 5\nresample: true\n")
+    after = run(campaign, tmp_path / "b", "rd2")
+    assert after["status"] == "ok", after["error"]
+    assert [f["code"] for f in after["quality_flags"]] == []
+    assert after["results"]["zeta_moving_block"] == before["results"]["zeta_moving_block"]
+
+
+@pytest.mark.parametrize("fs, zeta, noise", [(1000.0, 0.001, 0.002), (1000.0, 0.02, 0.1),
+                                             (2000.0, 0.2, 0.02)])
+def test_clean_bench_ringdowns_are_not_flagged(fs, zeta, noise):
+    """Found in review: a long, lightly damped decay made the undecimated-filter pencil alias
+    (18.8 Hz for 40 Hz) and a clean record was excluded; a noisy one (SNR 10) was flagged in 5
+    of 20 seeds. Reference: one damped mode, ζ and 40 Hz as built."""
+    from smartrotor.pipeline.ingest import analyse_ringdown
+
+    fn, t_drive = 40.0, 0.5
+    t_free = min(max(5.0 / (zeta * 2 * np.pi * fn), 10 / fn), 30.0)
+    wn = 2 * np.pi * fn
+    wd = wn * np.sqrt(1 - zeta**2)
+    t = np.arange(int(fs * (t_drive + t_free))) / fs
+    tf = t - t_drive
+    y = np.where(t < t_drive, np.sin(wd * t), np.exp(-zeta * wn * tf) * np.sin(wd * t))
+    drive = 10 * np.where(t < t_drive, np.sin(wd * t), 0.0)
+    for seed in range(1 if zeta < 0.01 else 4):        # (a 20 s decay: one seed)
+        flap = y + np.random.default_rng(seed).normal(0, noise, t.size)
+        res, flags = analyse_ringdown({"flap": flap, "drive": drive}, fs, {"rpm": 0})
+        assert not flags, [f.message for f in flags]
+    if noise < 0.01:
+        assert res["cross_check_frequency_hz"] == pytest.approx(wd / 2 / np.pi, rel=1e-3)

@@ -61,3 +61,4 @@ def test_identified_value_and_interval_share_their_decimals():
                          "ci_high": "0.37031", "status": "ok"})
     assert (v["value"], v["interval"]) == ("0.3702", "0.3700 – 0.3703")
     assert format_fixed(2.5e-7) == format_number(2.5e-7)          # outside 1e-4 ... 1e6
+    assert format_fixed(0.99996) == "1.000" and format_fixed(9.99996) == "10.00"

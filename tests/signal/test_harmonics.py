@@ -132,12 +132,14 @@ def test_tone_at_or_beyond_nyquist_is_refused(f):
         tone(np.cos(2 * np.pi * f * t + 0.3), 1000.0, f)
 
 
+@pytest.mark.parametrize("spike", [0.0, 6.0, 50.0])
 @pytest.mark.parametrize("active_low", [False, True])
-@pytest.mark.parametrize("width_deg", [0.5, 5.0, 90.0])
-def test_pulses_of_any_width_and_polarity_are_found(active_low, width_deg):
+@pytest.mark.parametrize("width_deg", [0.5, 5.0, 90.0, 175.0])
+def test_pulses_of_any_width_and_polarity_are_found(active_low, width_deg, spike):
     """Found by fuzzing: an active-low pulse under 7° wide (an open-collector Hall sensor) gave
-    1475 'edges' in 60 revs; an active-high one under 0.2 % of a rev was 'missing'.
-    Reference: the edge times the train was built with (900 rpm, 60 revolutions)."""
+    1475 'edges' in 60 revs; an active-high one under 0.2 % of a rev was 'missing'; and in
+    review: one spike sample must not hide the train. Reference: the edge times the train was
+    built with (900 rpm, 60 revolutions)."""
     fs, rpm = 20000.0, 900.0
     period = 60.0 / rpm
     t = np.arange(int(60 * period * fs)) / fs
@@ -146,9 +148,28 @@ def test_pulses_of_any_width_and_polarity_are_found(active_low, width_deg):
     y = np.where(high, 5.0, 0.0) + 0.01 * np.random.default_rng(2).standard_normal(t.size)
     if active_low:
         y = 5.0 - y
+    # one spike sample between pulses, away from the pulse level (one towards it would be a
+    # pulse of its own)
+    y[int(12.5 * period * fs)] += -abs(spike) if not active_low else abs(spike)
     edges = hm.pulse_edges(y, fs)
     assert edges.size == 59               # the first pulse starts at t = 0: no rising edge
     assert hm.rotor_speed_rpm(edges) == pytest.approx(rpm, rel=1e-4)
     # the start of each pulse (the falling edge of an active-low one), within two samples
     offset = (edges + 0.5 * period) % period - 0.5 * period
     assert np.abs(offset).max() < 2.0 / fs
+
+
+@pytest.mark.parametrize("f", [333.36, 250.05])
+def test_an_overtone_aliasing_near_the_tone_is_still_fitted(f):
+    """Found in review: an overtone aliased 0.3 bin from the tone was left out and its content
+    biased the tone by 23 %. Reference: the signal's own tone (amplitude 1, phase 0.2 rad)
+    beside 30 % and 20 % second and third harmonics, no noise."""
+    from smartrotor.signal.harmonics import tone
+
+    fs = 1000.0
+    t = np.arange(4000) / fs
+    w = 2 * np.pi * f * t
+    y = np.cos(w + 0.2) + 0.3 * np.cos(2 * w + 1.0) + 0.2 * np.cos(3 * w - 0.5)
+    r = tone(y, fs, f)
+    assert r.amplitude == pytest.approx(1.0, rel=1e-6)
+    assert r.phase_deg == pytest.approx(np.degrees(0.2), abs=1e-4)

@@ -236,13 +236,18 @@ def identify_loaded_ringdowns(rotor: Rotor, rows: Sequence[Mapping[str, Any]], f
             if bad:
                 row["details"] += "; left out: " + "; ".join(
                     f"{a.row.get('run_id')}: {a.exclusion}" for a in bad)
-            if not MU_RANGE[0] <= mu <= MU_RANGE[1]:
+            if mu > MU_RANGE[1]:
                 # e.g. a run sheet's rpm off by a factor (the normal force goes with rpm^2)
                 row.update(status="at_bound", identifiable=False,
                            reason=f"mu = {mu:.4g} is beyond the plausible range "
                                   f"{MU_RANGE[0]:g}-{MU_RANGE[1]:g} of a hinge friction "
                                   "coefficient: check the ring-downs' rpm and the flap "
                                   "calibration")
+            elif mu < MU_RANGE[0]:
+                row.update(status="at_bound", identifiable=False,
+                           reason=f"mu = {mu:.4g}: below {MU_RANGE[0]:g}, friction smaller "
+                                  "than these ring-downs resolve (its dead band is lost in the "
+                                  "viscous decay)")
         out.append(row)
     okz = [a for a in analysed if not a.exclusion and math.isfinite(a.zeta_model)]
     zrow = {"campaign": campaign, "parameter": "zeta", "method": method, "n": len(okz),

@@ -39,7 +39,8 @@ def matrix_pencil(
     """Matrix-pencil estimate of one damped mode (Hua & Sarkar 1990).
 
     The decay is decimated to about ``samples_per_period`` samples per period (at most
-    ``max_samples``), arranged in a Hankel matrix with pencil parameter L = N/3, reduced by SVD to
+    ``max_samples``; never below 4 samples per period, the first ``max_samples`` of a longer
+    decay then), arranged in a Hankel matrix with pencil parameter L = N/3, reduced by SVD to
     ``order`` poles (a conjugate pair plus a pole at DC for an offset) and the poles found as the
     eigenvalues of ``V₁⁺V₂``.  The pair nearest ``frequency_hz`` (or the largest-residue pair) is
     the mode.
@@ -51,11 +52,15 @@ def matrix_pencil(
     """
     y = np.asarray(y, dtype=float)
     step = 1
+    cap = None
     if frequency_hz:
         step = max(1, int(sample_rate_hz / (samples_per_period * frequency_hz)))
-    while y.size // step > max_samples:
+        # never fewer than 4 samples per period: decimated further, without a filter, the
+        # mode aliases (a long, lightly damped decay gave 18.8 Hz for 40 Hz)
+        cap = max(step, int(sample_rate_hz / (4.0 * frequency_hz)))
+    while y.size // step > max_samples and (cap is None or step < cap):
         step += 1
-    x = y[::step]
+    x = y[::step][:max_samples]          # then the first (strongest) part of the decay
     dt = step / sample_rate_hz
     n = x.size
     L = max(order + 1, n // 3)
