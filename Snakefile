@@ -27,3 +27,4 @@ rule all:
     input:
         LAYOUT.index,
         LAYOUT.identified_all,
+        [p for c in OK for p in campaign_outputs(c)],

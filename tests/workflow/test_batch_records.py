@@ -47,6 +47,14 @@ def test_without_run_records_every_output_is_made_again(tmp_path):
     # with the records back, an unchanged project is up to date
     res = run(proj)
     assert "no record of earlier runs" not in res.stdout and "up to date" in res.stdout
+    # a deleted output is made again, and what depends on it (found in session 13: Snakemake
+    # left a deleted identified.csv alone, "up to date", the summary without the values)
+    identified = proj / "data/processed/camp/identified.csv"
+    before = identified.read_bytes()
+    identified.unlink()
+    res = run(proj)
+    assert res.returncode == 0 and "up to date" not in res.stdout, res.stdout
+    assert identified.read_bytes() == before
 
 
 def test_a_run_beside_a_run_in_progress_stops_and_touches_nothing(tmp_path):

@@ -38,6 +38,23 @@ def runs_of(campaign):
     return sorted(CAMPAIGNS[campaign].runs) if campaign in CAMPAIGNS else []
 
 
+def campaign_outputs(campaign):
+    """Every file of a campaign that a lab reads, requested by the rule `all`.
+
+    Requested, a deleted one is made again (and what depends on it after it): Snakemake (since
+    7.8) leaves a deleted intermediate file alone while what depends on it is up to date, so a
+    deleted identified.csv stayed missing and the run said "up to date".
+    """
+    runs = runs_of(campaign)
+    return [str(p) for p in (LAYOUT.status(campaign), LAYOUT.test_points(campaign),
+                             LAYOUT.ringdowns(campaign), LAYOUT.identified(campaign),
+                             LAYOUT.identification_points(campaign),
+                             LAYOUT.predictions(campaign), LAYOUT.curves(campaign),
+                             LAYOUT.page(campaign),
+                             *(LAYOUT.record_h5(campaign, r) for r in runs),
+                             *(LAYOUT.record_summary(campaign, r) for r in runs))]
+
+
 def campaign_inputs(wildcards):
     """campaign.yaml (and the run sheet) of a campaign, those that exist."""
     return [str(p) for p in (LAYOUT.campaign_file(wildcards.campaign),

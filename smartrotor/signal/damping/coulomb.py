@@ -347,7 +347,7 @@ def coulomb_waveform_fit(
         # inside the bounds by a margin relative to their width (an absolute 1e-12 crossed
         # them for a decay of amplitude 1e-12: scipy refused the start)
         lo, hi = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
-        margin = np.where(np.isfinite(hi - lo), 1e-9 * (hi - lo), 0.0)
+        margin = np.where(np.isfinite(hi - lo), np.minimum(1e-12, 1e-9 * (hi - lo)), 1e-12)
         x0 = np.clip(x0, lo + margin, hi - margin)
         return least_squares(lambda p: coulomb_decay(t, *p, max_half_cycles=n_half) - yy,
                              x0=x0, bounds=(lower, upper), x_scale=scale)
