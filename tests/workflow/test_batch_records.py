@@ -44,16 +44,16 @@ def test_without_run_records_every_output_is_made_again(tmp_path):
     assert float(_flap(proj, "p1")) == pytest.approx(ref["results"]["flap_amplitude_deg"],
                                                      rel=1e-9)   # CSV: 10 digits
     assert _flap(proj, "p1") != before
-    # with the records back, an unchanged project is up to date
-    res = run(proj)
-    assert "no record of earlier runs" not in res.stdout and "up to date" in res.stdout
-    # a deleted output is made again, and what depends on it (found in session 13: Snakemake
-    # left a deleted identified.csv alone, "up to date", the summary without the values)
+    # with the records back, nothing is made again but a deleted output, and what depends on
+    # it (found in session 13: Snakemake left a deleted identified.csv alone, "up to date",
+    # the summary without the values); an unchanged project being up to date is in
+    # test_batch.py
     identified = proj / "data/processed/camp/identified.csv"
     before = identified.read_bytes()
     identified.unlink()
     res = run(proj)
-    assert res.returncode == 0 and "up to date" not in res.stdout, res.stdout
+    assert res.returncode == 0 and "no record of earlier runs" not in res.stdout
+    assert "up to date" not in res.stdout and "records ingested" not in res.stdout, res.stdout
     assert identified.read_bytes() == before
 
 
