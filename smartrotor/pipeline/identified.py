@@ -18,8 +18,8 @@ from smartrotor.fileio import csv_number
 from smartrotor.units import yes_no
 
 #: identified parameter -> the rotor-file key it replaces
-MODEL_KEYS = {"zeta": "damping.actuator_modal_damping", "mu_no_bearing": "friction.mu_no_bearing",
-         "mu_bearing": "friction.mu_bearing"}
+MODEL_KEYS = {"zeta": "damping.actuator_modal_damping",
+              "mu_no_bearing": "friction.mu_no_bearing", "mu_bearing": "friction.mu_bearing"}
 
 
 def identified_values(rows: Iterable[Mapping[str, Any]],
