@@ -114,6 +114,30 @@ def reference_drive(ch: dict[str, np.ndarray], preferred: str | None = None) -> 
     return next((d for d in DRIVES if d in ch), None)
 
 
+def _pulse_check(edges: np.ndarray, channel: str, rpm: float,
+                 min_revs: int) -> tuple[float | None, float, list[qc.Flag]]:
+    """Measured rpm, pulse irregularity and flags of a record's 1/rev edges.
+
+    At a run sheet's rpm > 0: the pulse present, regular, ``min_revs`` revolutions, the speed
+    as on the run sheet (:func:`~smartrotor.records.quality.check_pulse`).  At rpm 0: fatal
+    ``rpm_mismatch`` if the pulse shows ``min_revs`` regular revolutions (the point would be
+    modelled at rest: no centrifugal load, no hinge friction).
+    """
+    from smartrotor.signal import harmonics as hm
+
+    measured = hm.rotor_speed_rpm(edges) if edges.size >= 2 else None
+    irr = hm.pulse_irregularity(edges) if edges.size >= 2 else float("inf")
+    if rpm > 0:
+        return measured, irr, qc.check_pulse(edges.size, irr, channel, max(edges.size - 1, 0),
+                                             min_revs, rpm, measured)
+    if edges.size - 1 >= min_revs and irr <= qc.PULSE_IRREGULAR_WARN:
+        return measured, irr, [qc.Flag("rpm_mismatch", channel,
+                                       f"run sheet rpm 0, but the 1/rev pulse shows "
+                                       f"{edges.size - 1} regular revolutions at "
+                                       f"{measured:.5g} rpm", True)]
+    return measured, irr, []
+
+
 def analyse_response(
     ch: dict[str, np.ndarray], fs: float, t0: float, row: dict[str, Any], min_revs: int,
     labels: dict[str, str], phase_reference: str | None = None,
@@ -164,10 +188,8 @@ def analyse_response(
                                  "'once_per_rev' is in the record", True))
             return res, flags
         e = hm.pulse_edges(ch["once_per_rev"], fs, t0)
-        measured = hm.rotor_speed_rpm(e) if e.size >= 2 else None
-        irr = hm.pulse_irregularity(e) if e.size >= 2 else float("inf")
-        flags += qc.check_pulse(e.size, irr, pulse_label, max(e.size - 1, 0), min_revs, rpm,
-                                measured)
+        measured, irr, pulse_flags = _pulse_check(e, pulse_label, rpm, min_revs)
+        flags += pulse_flags
         if any(f.fatal for f in flags):
             return res, flags
         edges = e
@@ -175,14 +197,9 @@ def analyse_response(
         res["n_revolutions"] = int(e.size - 1)
         res["pulse_irregularity"] = irr
     elif "once_per_rev" in ch:
-        # a run sheet's rpm 0 on a record whose 1/rev pulse shows the rotor turning would be
-        # modelled at rest (no centrifugal load, no hinge friction)
         e = hm.pulse_edges(ch["once_per_rev"], fs, t0)
-        if e.size - 1 >= min_revs and hm.pulse_irregularity(e) <= qc.PULSE_IRREGULAR_WARN:
-            turning = hm.rotor_speed_rpm(e)
-            flags.append(qc.Flag("rpm_mismatch", labels.get("once_per_rev", "once_per_rev"),
-                                 f"run sheet rpm 0, but the 1/rev pulse shows {e.size - 1} "
-                                 f"regular revolutions at {turning:.5g} rpm", True))
+        flags += _pulse_check(e, labels.get("once_per_rev", "once_per_rev"), 0.0, min_revs)[2]
+        if any(f.fatal for f in flags):
             return res, flags
     f_nom = row.get("excitation_hz")
     drive_name = reference_drive(ch, phase_reference)
@@ -257,8 +274,8 @@ def analyse_ringdown(
     sheet's ``excitation_hz`` of a ring-down is the drive frequency before the cut.  With a
     1/rev pulse mapped, the rotor speed is measured and held against the run sheet's
     (``rpm_mismatch``; a loaded ring-down's friction moment scales with rpm²).  A bench
-    ring-down (rpm 0) whose moving-block ζ or frequency disagrees with the matrix pencil's is
-    flagged ``ringdown_not_single_mode`` (excluded from identification).
+    ring-down (rpm 0) that is not one damped mode is flagged ``ringdown_not_single_mode``
+    (excluded from identification; :func:`~smartrotor.records.quality.check_ringdown_cross_check`).
 
     Parameters
     ----------
@@ -293,17 +310,9 @@ def analyse_ringdown(
     measured = None
     if pulse is not None:
         samples, fs_pulse, t0_pulse, name = pulse
-        e = hm.pulse_edges(samples, fs_pulse, t0_pulse)
-        if rpm > 0:
-            measured = hm.rotor_speed_rpm(e) if e.size >= 2 else None
-            irr = hm.pulse_irregularity(e) if e.size >= 2 else float("inf")
-            # a ring-down lasts a few revolutions: their number is not judged
-            flags += qc.check_pulse(e.size, irr, name, max(e.size - 1, 0), 1, rpm, measured)
-        elif e.size - 1 >= qc.DEFAULT_MIN_REVOLUTIONS \
-                and hm.pulse_irregularity(e) <= qc.PULSE_IRREGULAR_WARN:
-            flags.append(qc.Flag("rpm_mismatch", name,
-                                 f"run sheet rpm 0, but the 1/rev pulse shows {e.size - 1} "
-                                 f"regular revolutions at {hm.rotor_speed_rpm(e):.5g} rpm", True))
+        # a ring-down lasts a few revolutions: their number is judged only at rpm 0
+        measured, _, flags = _pulse_check(hm.pulse_edges(samples, fs_pulse, t0_pulse), name,
+                                          rpm, 1 if rpm > 0 else qc.DEFAULT_MIN_REVOLUTIONS)
         if any(f.fatal for f in flags):
             return ({"measured_rpm": measured} if measured else {}), flags
     name = reference_drive(ch, phase_reference)
