@@ -862,16 +862,48 @@ the low-aspect-ratio unsteady relief, measured by hand) passes 25. None of these
 - **V4, tip twist (+64 % at 1/rev, +54 % at 5/rev).** The twist scales with 1/GJ; the flap's
   pitching moment keeps 0.88 of strip theory. The paper's 0.11° at 1/rev would need GJ about 1.6
   times the C4 value, i.e. a polar radius of gyration of about 0.32c, outside the 0.22–0.27c of
-  the section mass model. Not fitted.
+  the section mass model. Not fitted. A check by hand (session 14) agrees with the model: the
+  flap's quarter-chord moment 0.441 N·m per radian of flap (thin-airfoil −0.64/rad, the
+  flap station's dynamic pressure 4106 Pa, effectiveness 0.7, lattice factor 0.876), a torsional
+  flexibility to the flap station of 0.0924 rad/(N·m) (blade GJ and the cuff spring), hence
+  0.178° static and 0.184° with one torsion mode at 1/rev against the model's 0.180°; the flap
+  moment is 99.8 % of the torsional load at 1/rev. The tip twist is measured from the hub clamp
+  (the cuff adds 3–4 %). With the paper's own strip-theory moment its 0.11° would need 2.7 times
+  the torsional stiffness, so the gap lies in GJ and the pitch inertia, not in the load path.
 - **V6 (+5.2 % against +7.4 %, band 5.9–8.9 %).** The aerodynamic coupling ΔH is the hinge
   moment of blade motion; it carries the two-dimensional flap-load effectiveness (0.7) and strip
   theory; with thin-airfoil flap loads (the paper's analysis) the effect is larger (ablation
-  table).
-- **V7, unbalanced flap (−8.4 % against +11.5 %).** The inertial coupling has the opposite sign:
-  at 3/rev, just below the second flap mode, the blade's acceleration at the flap opposes the
-  bender's motion; the sign turns with the position of that mode relative to 3/rev (C5 places
-  it at 3.21/rev; EI of 6–20 N·m² all give 3.1–3.5/rev). With the flap mass-balanced the coupling
-  has almost no effect, as the paper says (passes).
+  table). Its coefficients were checked again in session 14 against an independent integration
+  of the thin-airfoil pressures (twist −0.01998, twist rate −0.0829, plunge acceleration −0.0365,
+  twist acceleration −0.0334, about the elastic axis at a = −0.5: equal). At 5/rev ΔH is small
+  because the twist lags the flap by 132° instead of about 180°, which traces back to the
+  actuator mode lying on the torsion mode (next item but one). ΔH does not carry the lattice's
+  hinge factor 0.555 (the blade's twist acts over the whole span); with it V6 would be about
+  +2.9 %, further off.
+- **V7, unbalanced flap (−8.4 % against +11.5 %).** The inertial coupling has the opposite sign.
+  Decomposed at 3/rev (session 14, by hand and by switching terms off in `coupled.inertial_coupling`;
+  the sign of each term re-derived from the flap's displacement w − (x_h + ξ)φ − ξδ): the plunge
+  path, the flap's static moment times the blade's acceleration at the flap, is nearly cancelled
+  by its centrifugal counterpart (r w′/w = 9.66 at the flap against ω²/Ω² = 9), and about 70 % of
+  the effect is the twist path j (ω² − Ω²) φ, j the flap's product of inertia about the feathering
+  axis. Without that term V7 is −2.4 %; with the accelerations alone −8.9 %; in the paper's
+  one-way form (eq. 32, no actuator load on the blade) −7.5 %. So the sign does not come from the
+  position of the second flap mode (as an earlier version of this note said) nor from the
+  two-way coupling, but from the blade's twist at 3/rev, the quantity V4 finds too large. The
+  paper's +11.5 % would need a load of about +0.005 N·m per radian of flap: the plunge at the
+  flap in antiphase with δ (about 3 mm/rad) or the twist in phase with it. With the flap
+  mass-balanced the coupling has almost no effect, as the paper says (passes).
+- **The Froude actuator mode lies on the blade's torsion mode.** The rotating bender–flap mode is
+  at 81.3 Hz = 5.42/rev at 900 rpm (the bender's tip stiffness, about 15 kN/m, against the flap's
+  inertia through the 54-mil arm, about 74 g at the bender tip), the blade's first torsion mode at
+  5.40/rev (C4, calibrated on the blade with the flap held rigid). Coupled, they mix: in vacuum
+  4.84/rev (56 % torsion, ζ 0.085) and 6.43/rev (43 % torsion), in hover 5.80/rev (ζ 0.025,
+  actuator, torsion and flap bending a third each) and 5.92/rev (ζ 0.32). No GJ in 7.75–13 N·m²
+  puts a torsion-dominant coupled mode at 5.4/rev. The paper says the actuator frequencies are
+  "much higher than the rotor-blade frequencies"; the model's follow from the paper's flap mass,
+  c.g. and arm and the bender identified on C1/C2, and the paper gives no Froude bender frequency
+  to check them against. The 5/rev rows (V4, V5, V6) depend on this near-coincidence; what would
+  settle it is the measured bender–flap resonance at 900 rpm (the paper's Fig. 15).
 
 **Other observations.**
 
