@@ -881,8 +881,9 @@ the low-aspect-ratio unsteady relief, measured by hand) passes 25. None of these
   hinge factor 0.555 (the blade's twist acts over the whole span); with it V6 would be about
   +2.9 %, further off.
 - **V7, unbalanced flap (−8.4 % against +11.5 %).** The inertial coupling has the opposite sign.
-  Decomposed at 3/rev (session 14, by hand and by switching terms off in `coupled.inertial_coupling`;
-  the sign of each term re-derived from the flap's displacement w − (x_h + ξ)φ − ξδ): the plunge
+  Decomposed at 3/rev (session 14, by hand and by switching terms off in
+  `coupled.inertial_coupling`; the sign of each term re-derived from the flap's displacement
+  w − (x_h + ξ)φ − ξδ): the plunge
   path, the flap's static moment times the blade's acceleration at the flap, is nearly cancelled
   by its centrifugal counterpart (r w′/w = 9.66 at the flap against ω²/Ω² = 9), and about 70 % of
   the effect is the twist path j (ω² − Ω²) φ, j the flap's product of inertia about the feathering

@@ -40,6 +40,7 @@ from typing import Any
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
+from numpy.lib.stride_tricks import sliding_window_view
 from numpy.typing import NDArray
 
 from smartrotor.errors import InputError
@@ -48,6 +49,7 @@ from smartrotor.physics.solve.friction import (
     FrictionLaw,
     jacobian_solve,
     locked_factors,
+    locked_factors_circulant,
     locked_moments,
     newton_friction,
     solve_canonical,
@@ -542,7 +544,56 @@ def _friction_operators(system: PeriodicSystem, mesh: TimeMesh) -> tuple[sp.csc_
     ``P`` (size x k*Ng): generalised load of unit friction moments ``phi`` at the Gauss points
     (``N = -s phi``, so the FET equations read ``J Y = b - P phi``); ``D`` (k*Ng x size): the
     rubbing rates ``s . q'`` at the Gauss points from the nodal unknowns.
+
+    A friction unknown (term k, element e, Gauss point g) touches the ``order + 1`` nodes of its
+    element times the nonzero entries of the term's selector, the same number for every
+    unknown: with two elements or more those rows are distinct, so the compressed matrices are
+    written directly (each column of P and each row of D sorted, as a conversion from
+    coordinates would give them) instead of being converted from coordinates.
     """
+    n, m = system.n, system.m
+    nt = n + m
+    _, w, L, dL = mesh.quadrature()
+    conn = mesh.connectivity()
+    ne, p1 = conn.shape
+    ng = len(w)
+    size = mesh.n_nodes * nt
+    kg = len(system.friction) * ne * ng
+    if ne < 2:                              # an element's last node is its first: coordinates
+        return _friction_operators_coo(system, mesh)
+    index, load, rate = [], [], []
+    for fr in system.friction:
+        s = np.asarray(fr.selector, dtype=float)
+        nz = np.flatnonzero(s)
+        # (e, g, a, i): the unknown (e, g) at node a of its element, selector entry i
+        rows = (conn[:, None, :, None] * nt + nz[None, None, None, :])
+        index.append(np.broadcast_to(rows, (ne, ng, p1, nz.size)).reshape(ne * ng, -1))
+        load.append(np.broadcast_to(((w[:, None] * L)[:, :, None] * s[nz])[None],
+                                    (ne, ng, p1, nz.size)).reshape(ne * ng, -1))
+        rate.append(np.broadcast_to((dL[:, :, None] * s[nz])[None],
+                                    (ne, ng, p1, nz.size)).reshape(ne * ng, -1))
+    width = {a.shape[1] for a in index}
+    if len(width) > 1:                      # terms of different selector sizes: coordinates
+        return _friction_operators_coo(system, mesh)
+    index, load, rate = (np.concatenate(a) for a in (index, load, rate))
+    # sorted already but in each term's last element, whose last node is node 0: its entries
+    # come first
+    last = (np.arange(len(system.friction))[:, None] * ne * ng
+            + (ne - 1) * ng + np.arange(ng)[None, :]).ravel()
+    shift = index.shape[1] // p1
+    for a in (index, load, rate):
+        a[last] = np.roll(a[last], shift, axis=1)
+    pointer = np.arange(kg + 1) * index.shape[1]
+    flat = index.ravel()
+    p_op = sp.csc_matrix((load.ravel(), flat, pointer), shape=(size, kg))
+    d_op = sp.csr_matrix((rate.ravel(), flat, pointer), shape=(kg, size))
+    p_op.has_sorted_indices = d_op.has_sorted_indices = True
+    return p_op, d_op
+
+
+def _friction_operators_coo(system: PeriodicSystem, mesh: TimeMesh) -> tuple[sp.csc_matrix,
+                                                                               sp.csr_matrix]:
+    """:func:`_friction_operators` from coordinates (duplicate entries summed)."""
     n, m = system.n, system.m
     nt = n + m
     _, w, L, dL = mesh.quadrature()
@@ -845,22 +896,24 @@ def _linear_response(system: PeriodicSystem, op: FetOperator) -> Array:
     # friction at `order` Gauss points per element: the rate has `order` coefficients there
     fmesh = TimeMesh(mesh.period, mesh.n_elements, mesh.order, mesh.order)
     p_op, d_op = _friction_operators(system, fmesh)
-    resp0 = resp0_hat = None
+    resp0 = resp0_hat = locked = None
     if isinstance(op.solver, CirculantSolver):
         cols = _element_columns(n_terms, fmesh)
         both = op.solver.solve(np.column_stack([b, p_op[:, cols].toarray()]))
         y_lin, resp0 = both[:, 0], both[:, 1:]
-        h = _gather_influence(np.asarray(d_op @ resp0), n_terms, fmesh)
+        h0 = np.asarray(d_op @ resp0)
+        h = _gather_influence(h0, n_terms, fmesh)
+        row_size = _influence_row_size(h0, n_terms, fmesh)
+        locked = locked_factors_circulant(h0, n_terms, fmesh.n_elements, fmesh.n_gauss)
         resp0_hat = np.fft.rfft(resp0.reshape(fmesh.n_elements, -1, resp0.shape[1]), axis=0)
     else:
         y_lin = op.solver.solve(b)
-        h = np.asarray(d_op @ op.solver.solve(p_op.toarray()))
-    h = np.ascontiguousarray(h)
-    row_size = np.max(np.abs(h), axis=1)
+        h = np.ascontiguousarray(d_op @ op.solver.solve(p_op.toarray()))
+        row_size = np.max(np.abs(h), axis=1)
     if resp0 is not None and h.shape[0] >= _FFT_PRODUCT:
         h = _Influence(h, n_terms, fmesh)
     op.friction = FrictionOperator(
-        fmesh, p_op, d_op, h, row_size, resp0, resp0_hat,
+        fmesh, p_op, d_op, h, row_size, resp0, resp0_hat, locked,
         selectors=np.array([np.asarray(fr.selector, dtype=float) for fr in system.friction]))
     op.last_load, op.last_response, op.last_forcing, op.last_scaled = b, y_lin, key, None
     return op.scaled(scale, y_lin)
@@ -921,9 +974,28 @@ def _gather_influence(h0: Array, n_terms: int, mesh: TimeMesh) -> Array:
     """
     ne, ng = mesh.n_elements, mesh.n_gauss
     blocks = h0.reshape(n_terms, ne, ng, n_terms, ng)               # (k, e - e', g, k', g')
-    shift = np.mod(np.arange(ne)[:, None] - np.arange(ne)[None, :], ne)
-    h = blocks[:, shift].transpose(0, 1, 3, 4, 2, 5)                 # (k, e, g, k', e', g')
-    return np.ascontiguousarray(h).reshape(n_terms * ne * ng, n_terms * ne * ng)
+    # H[e, e'] = blocks[(e - e') % ne]: row e of blocks runs backwards through the shifts, so it
+    # is a window of the reversed shifts repeated twice (reversed[m] = blocks[(ne - 1 - m) % ne],
+    # row e = reversed[ne - 1 - e : 2 ne - 1 - e]); one strided copy into place (4-5 times
+    # faster than gathering the shifts and copying the transposed result, the same values)
+    reversed_ = np.concatenate([blocks[:, ::-1], blocks[:, ::-1]], axis=1)
+    windows = sliding_window_view(reversed_, ne, axis=1)[:, ne - 1::-1]  # (k, e, g, k', g', e')
+    h = np.empty((n_terms, ne, ng, n_terms, ne, ng))
+    h[...] = windows.transpose(0, 1, 2, 3, 5, 4)                     # (k, e, g, k', e', g')
+    return h.reshape(n_terms * ne * ng, n_terms * ne * ng)
+
+
+def _influence_row_size(h0: Array, n_terms: int, mesh: TimeMesh) -> Array:
+    """``max_j |H_ij|`` of :func:`_gather_influence`'s H, from its element-0 columns ``h0``.
+
+    Every row of H holds the same values as the corresponding row of the element-0 column
+    blocks at all shifts, so its largest entry is independent of the element: exactly the
+    value of the dense row maximum, without forming H.
+    """
+    ne, ng = mesh.n_elements, mesh.n_gauss
+    blocks = np.abs(h0.reshape(n_terms, ne, ng, n_terms * ng))       # (k, shift, g, k' g')
+    per_row = blocks.max(axis=(1, 3))                                # (k, g)
+    return np.broadcast_to(per_row[:, None, :], (n_terms, ne, ng)).reshape(-1).copy()
 
 
 def _friction_response(resp0: Array, phi: Array, n_terms: int, mesh: TimeMesh,

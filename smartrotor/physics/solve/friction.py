@@ -465,17 +465,44 @@ def locked_factors(h: Array, n_terms: int, n_elements: int, n_gauss: int) -> tup
     element, Gauss point).
     """
     ne, ng = n_elements, n_gauss
-    idx = (np.arange(n_terms)[None, :, None] * ne * ng + np.arange(ne)[:, None, None] * ng
-           + np.arange(ng)[None, None, :]).reshape(ne, -1)           # (element, term * gauss)
+    idx = _element_unknowns(n_terms, ne, ng)
     blocks = h[idx[:, :, None], idx[0][None, None, :]]              # C_d = H[elem d, elem 0]
-    u, sv, vh = np.linalg.svd(np.fft.rfft(blocks, axis=0))
-    keep = sv > 1e-10 * max(float(sv.max()), 1e-300)      # drop the null directions
-    inv_sv = np.where(keep, 1.0 / np.where(keep, sv, 1.0), 0.0)
-    pinv = np.einsum("kba,kb,kcb->kac", vh.conj(), inv_sv, u.conj())
     dense = np.abs(np.asarray(h))
     row_sums = np.stack([dense[:, k * ne * ng:(k + 1) * ne * ng].sum(axis=1)
                          for k in range(n_terms)], axis=1)           # (unknowns, terms)
-    return idx, pinv, row_sums
+    return idx, _block_pinv(blocks), row_sums
+
+
+def locked_factors_circulant(h0: Array, n_terms: int, n_elements: int, n_gauss: int) -> tuple:
+    """:func:`locked_factors` of a block-circulant H from its element-0 columns ``h0``.
+
+    ``h0`` (unknowns x ``n_terms * n_gauss``): the columns of H for the unknowns of element 0,
+    ``H[(k, e, g), (k', e', g')] = h0[(k, e - e', g), (k', g')]``.  The blocks ``C_d`` are
+    ``h0``'s rows of element ``d`` (the same values as gathered from H), and each row's sum of
+    ``|H_ij|`` over a term's columns is the sum over all shifts, the same for every element:
+    O(unknowns x n_terms n_gauss) work instead of O(unknowns^2) (row sums equal to round-off).
+    """
+    ne, ng = n_elements, n_gauss
+    w = n_terms * ng
+    shifted = h0.reshape(n_terms, ne, ng, w)                         # (k, d, g, k' g')
+    blocks = shifted.transpose(1, 0, 2, 3).reshape(ne, w, w)        # C_d = H[elem d, elem 0]
+    sums = np.abs(shifted).reshape(n_terms, ne, ng, n_terms, ng).sum(axis=(1, 4))  # (k, g, k')
+    row_sums = np.broadcast_to(sums[:, None], (n_terms, ne, ng, n_terms)).reshape(-1, n_terms)
+    return _element_unknowns(n_terms, ne, ng), _block_pinv(blocks), row_sums.copy()
+
+
+def _element_unknowns(n_terms: int, ne: int, ng: int) -> Array:
+    """Return the indices of the friction unknowns of each element, (element, term * gauss)."""
+    return (np.arange(n_terms)[None, :, None] * ne * ng + np.arange(ne)[:, None, None] * ng
+            + np.arange(ng)[None, None, :]).reshape(ne, -1)
+
+
+def _block_pinv(blocks: Array) -> Array:
+    """Pseudo-inverses of the cell-frequency blocks of a block-circulant H (column blocks C_d)."""
+    u, sv, vh = np.linalg.svd(np.fft.rfft(blocks, axis=0))
+    keep = sv > 1e-10 * max(float(sv.max()), 1e-300)      # drop the null directions
+    inv_sv = np.where(keep, 1.0 / np.where(keep, sv, 1.0), 0.0)
+    return np.einsum("kba,kb,kcb->kac", vh.conj(), inv_sv, u.conj())
 
 
 def locked_moments(v_lin: Array, h: Array, magnitude: Array, n_terms: int, n_elements: int,

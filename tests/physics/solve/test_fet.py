@@ -486,3 +486,57 @@ def test_load_vector_kept_is_that_of_the_last_system_solved_on_the_operator():
     again = solve_periodic(a, workspace=workspace)
     fresh = solve_periodic(a, workspace=FetWorkspace())
     assert np.max(np.abs(again.q - fresh.q)) < 1e-12 * np.max(np.abs(fresh.q))
+
+
+def test_friction_operators_written_directly_equal_the_coordinate_construction():
+    # the compressed P and D written directly (sorted rows, the last element's wrap to node 0
+    # first) are the matrices scipy's conversion from coordinates gives, entry for entry and in
+    # the same stored order (so every product with them sums in the same order)
+    from smartrotor.physics.solve.fet import (
+        TimeMesh,
+        _friction_operators,
+        _friction_operators_coo,
+    )
+
+    system, _, _ = random_linear_system(np.random.default_rng(7), n=4, m=2)
+    one = (CoulombFriction(np.array([0.0, 1.0, -0.5, 0.0]), 0.1),)
+    two = one + (CoulombFriction(np.array([2.0, 0.0, 0.0, 1.0]), 0.05),)
+    for terms in (one, two):
+        sys_k = dataclasses.replace(system, friction=terms)
+        for ne in (1, 2, 3, 8, 16):
+            fmesh = TimeMesh(system.period, ne, 5, 5)
+            for direct, coo in zip(_friction_operators(sys_k, fmesh),
+                                   _friction_operators_coo(sys_k, fmesh), strict=True):
+                coo.sort_indices()
+                assert direct.shape == coo.shape and direct.format == coo.format
+                assert np.array_equal(direct.indptr, coo.indptr)
+                assert np.array_equal(direct.indices, coo.indices)
+                assert np.array_equal(direct.data, coo.data)
+
+
+def test_influence_from_element_zero_columns_matches_a_loop_over_the_shifts():
+    # H[e, e'] = C[(e - e') mod ne] built by explicit loops over the element pairs: the
+    # strided gather, its row maxima and the locked-joint factors from the element-0 columns
+    # alone (row sums over all shifts) agree with the dense H
+    from smartrotor.physics.solve.fet import TimeMesh, _gather_influence, _influence_row_size
+    from smartrotor.physics.solve.friction import locked_factors, locked_factors_circulant
+
+    rng = np.random.default_rng(11)
+    for n_terms, ne, ng in ((1, 6, 5), (2, 4, 3), (1, 32, 5)):
+        mesh = TimeMesh(1.0, ne, 5, ng)
+        w = n_terms * ng
+        h0 = rng.standard_normal((n_terms * ne * ng, w))
+        blocks = h0.reshape(n_terms, ne, ng, n_terms, ng)
+        loop = np.empty((n_terms, ne, ng, n_terms, ne, ng))
+        for e in range(ne):
+            for f in range(ne):
+                loop[:, e, :, :, f, :] = blocks[:, (e - f) % ne]
+        loop = loop.reshape(n_terms * ne * ng, -1)
+        h = _gather_influence(h0, n_terms, mesh)
+        assert np.array_equal(h, loop)
+        assert np.array_equal(_influence_row_size(h0, n_terms, mesh),
+                              np.max(np.abs(loop), axis=1))
+        dense = locked_factors(loop, n_terms, ne, ng)
+        circulant = locked_factors_circulant(h0, n_terms, ne, ng)
+        assert np.array_equal(dense[0], circulant[0]) and np.array_equal(dense[1], circulant[1])
+        assert np.allclose(dense[2], circulant[2], rtol=1e-13, atol=0)
