@@ -74,10 +74,66 @@ def finite_float(text: str) -> float:
     return value
 
 
+def path_text(text: str) -> str:
+    """Parse a file or folder argument for argparse, refusing an empty one (it would be ``.``)."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("empty path (give a file or folder name)")
+    return text
+
+
 def rotor_speed(rpm: float) -> float:
-    """Rotor speed [rad/s] of an ``--rpm`` value [rpm], rejecting negative speeds."""
+    """Rotor speed [rad/s] of an ``--rpm`` value [rpm], rejecting negative speeds.
+
+    As the coupled model (:func:`smartrotor.physics.condition.operating_point`): 0 is a rotor at
+    rest, a turning rotor makes at least ``MIN_RPM`` (1e-300 rpm gave a division by zero in
+    ``hover`` and per-rev frequencies of 1e302 in ``modes``).
+    """
+    from smartrotor.physics.condition import MIN_RPM
     from smartrotor.units import rpm_to_rad_s
 
     if not (math.isfinite(rpm) and rpm >= 0):
         raise InputError(f"--rpm must be >= 0 (got {rpm:g})")
+    if 0 < rpm < MIN_RPM:
+        raise InputError(f"--rpm must be 0 (a rotor at rest) or at least {MIN_RPM:g} "
+                         f"(got {rpm:g})")
     return rpm_to_rad_s(rpm)
+
+
+def check_tip_mach(rpm: float, rotor: Any) -> None:
+    """Refuse an ``--rpm`` whose hover tip Mach number is beyond the model's subsonic range.
+
+    The same limit as ``predict`` (1e308 rpm was an OverflowError traceback in ``modes`` and
+    ``hover``).
+    """
+    from smartrotor.physics.condition import MAX_TIP_MACH
+    from smartrotor.physics.environment import SEA_LEVEL_SPEED_OF_SOUND
+    from smartrotor.units import rpm_to_rad_s
+
+    tip_mach = rpm_to_rad_s(rpm) * rotor.rotor.radius / SEA_LEVEL_SPEED_OF_SOUND
+    if not tip_mach < MAX_TIP_MACH:
+        raise InputError(f"--rpm {rpm:g} gives a hover tip Mach number of {tip_mach:.3g} on the "
+                         f"{rotor.rotor.radius:.3g} m rotor {rotor.name!r}: the model is "
+                         f"subsonic (tip Mach < {MAX_TIP_MACH:g})")
+
+
+def require_finite(result: Mapping[str, Any], what: str) -> None:
+    """Refuse a result holding NaN or infinity (an overflow inside the model) as an error.
+
+    ``what`` names the arguments, e.g. ``"--mach 1e-300"``; the keys that are not finite are
+    listed.  A number the model cannot give is never printed as a valid ``None``.
+    """
+    def bad(value: Any) -> bool:
+        if isinstance(value, complex):
+            return not (math.isfinite(value.real) and math.isfinite(value.imag))
+        if isinstance(value, (list, tuple)):
+            return any(bad(v) for v in value)
+        try:
+            return isinstance(value, (int, float)) and not isinstance(value, bool) and \
+                not math.isfinite(value)
+        except TypeError:
+            return False
+
+    keys = [key for key, value in result.items() if bad(value)]
+    if keys:
+        raise InputError(f"{what}: the model gives no finite {', '.join(keys)} (an overflow "
+                         "at these values: they are beyond what it covers)")

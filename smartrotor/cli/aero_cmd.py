@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from smartrotor.cli._common import add_json_flag, finite_float
+from smartrotor.cli._common import add_json_flag, finite_float, require_finite
 
 #: names of the circulatory indicial constant sets, as smartrotor.physics.aero.indicial names
 #: them (INDICIAL_SETS; tests/cli/test_aero_cmd.py keeps the two equal); written out here so
@@ -39,9 +39,19 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
 
 def run(args: argparse.Namespace) -> dict[str, Any]:
     """Evaluate the model's transfer function at i omega; complex values as [re, im]."""
+    import numpy as np
+
+    from smartrotor.errors import InputError
     from smartrotor.physics.aero.indicial import harmonic_coefficients
 
-    res = harmonic_coefficients(
-        args.mach, args.reduced_frequency, args.flap_chord_ratio, args.indicial
-    )
+    given = (f"--mach {args.mach:g} --reduced-frequency {args.reduced_frequency:g} "
+             f"--flap-chord-ratio {args.flap_chord_ratio:g}")
+    try:
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+            res = harmonic_coefficients(
+                args.mach, args.reduced_frequency, args.flap_chord_ratio, args.indicial
+            )
+    except InputError as exc:   # the model's own names (e.g. the hinge position) with the flags
+        raise InputError(f"{given}: {exc}") from exc
+    require_finite(res, given)  # --mach 1e-300 or k = 1e308: NaN coefficients, never "valid"
     return {name: [value.real, value.imag] for name, value in res.items()}

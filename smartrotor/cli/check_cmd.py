@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from smartrotor.cli._common import add_json_flag
+from smartrotor.cli._common import add_json_flag, path_text
 
 
 def register(subparsers: Any) -> argparse.ArgumentParser:
@@ -19,7 +19,7 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
         "(monotonic over the ADC range). Exit "
         "status 2 when any problem is found (warnings too, unless --warnings-ok).",
     )
-    parser.add_argument("folder", help="campaign folder, e.g. data/raw/my-campaign")
+    parser.add_argument("folder", type=path_text, help="campaign folder, e.g. data/raw/my-campaign")
     parser.add_argument("--warnings-ok", action="store_true",
                         help="exit 0 when only warnings are found")
     add_json_flag(parser)

@@ -6,7 +6,7 @@ import argparse
 import json
 from typing import Any
 
-from smartrotor.cli._common import add_json_flag
+from smartrotor.cli._common import add_json_flag, path_text
 
 
 def register(subparsers: Any) -> argparse.ArgumentParser:
@@ -15,7 +15,8 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
     actions = parser.add_subparsers(dest="action", metavar="ACTION")
     actions.required = True
     show = actions.add_parser("show", help="print every parameter: value (SI), unit, source")
-    show.add_argument("--rotor", required=True, help="froude | mach | path to a rotor YAML file")
+    show.add_argument("--rotor", required=True, type=path_text,
+                      help="froude | mach | path to a rotor YAML file")
     add_json_flag(show)
     schema = actions.add_parser("schema", help="print the JSON schema of a rotor file")
     add_json_flag(schema)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from smartrotor.cli._common import add_json_flag
+from smartrotor.cli._common import add_json_flag, path_text
 
 
 def register(subparsers: Any) -> argparse.ArgumentParser:
@@ -17,7 +17,7 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
         "ratio by the moving-block method, cross-checked by a matrix pencil; also the "
         "viscous+Coulomb envelope fit. Values in the channel's raw unit.",
     )
-    parser.add_argument("file", help="record file (.tdms, .lvm, .csv)")
+    parser.add_argument("file", type=path_text, help="record file (.tdms, .lvm, .csv)")
     parser.add_argument("--channel", required=True, help="response channel (TDMS group/channel "
                         "or a unique bare name)")
     parser.add_argument("--drive-channel", default=None,

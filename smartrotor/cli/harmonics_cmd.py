@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from smartrotor.cli._common import add_json_flag, finite_float
+from smartrotor.cli._common import add_json_flag, finite_float, path_text
 
 
 def register(subparsers: Any) -> argparse.ArgumentParser:
@@ -17,7 +17,7 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
         "phase (relative to the 1/rev pulse, y = A cos(n psi + phi)) of harmonics n = 1..N over "
         "whole revolutions, in the channel's raw unit.",
     )
-    parser.add_argument("file", help="record file (.tdms, .lvm, .csv)")
+    parser.add_argument("file", type=path_text, help="record file (.tdms, .lvm, .csv)")
     parser.add_argument("--channel", required=True, help="channel to analyse")
     parser.add_argument("--pulse-channel", required=True, help="1/rev pulse channel")
     parser.add_argument("--n-max", type=int, default=10, help="highest harmonic (default 10)")

@@ -6,14 +6,21 @@ import argparse
 import math
 from typing import Any
 
-from smartrotor.cli._common import add_json_flag, finite_float, rotor_speed
+from smartrotor.cli._common import (
+    add_json_flag,
+    check_tip_mach,
+    finite_float,
+    path_text,
+    rotor_speed,
+)
 from smartrotor.errors import InputError
 
 
 def register(subparsers: Any) -> argparse.ArgumentParser:
     """Add the ``hover`` subcommand."""
     parser = subparsers.add_parser("hover", help="steady hover: thrust, inflow, tip deflection")
-    parser.add_argument("--rotor", required=True, help="froude | mach | path to a rotor YAML file")
+    parser.add_argument("--rotor", required=True, type=path_text,
+                        help="froude | mach | path to a rotor YAML file")
     parser.add_argument("--rpm", required=True, type=finite_float, help="rotor speed [rpm], > 0")
     parser.add_argument("--collective-deg", required=True, type=finite_float,
                         help="collective pitch at 0.75R [deg], within +-30")
@@ -44,6 +51,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     pressure = None if args.pressure_mbar is None else args.pressure_mbar * 100.0
     atm = atmosphere(args.environment, pressure)
     rotor = load_rotor(args.rotor)
+    check_tip_mach(args.rpm, rotor)
     trim = hover_trim(rotor, omega, collective, atm, tip_loss=not args.no_tip_loss,
                       compressible=args.compressible)
     return {

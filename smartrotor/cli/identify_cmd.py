@@ -16,10 +16,11 @@ from __future__ import annotations
 import argparse
 import datetime as _dt
 import math
+import os
 from pathlib import Path
 from typing import Any
 
-from smartrotor.cli._common import add_json_flag, finite_float
+from smartrotor.cli._common import add_json_flag, finite_float, path_text
 from smartrotor.errors import ConfigError, InputError
 
 
@@ -30,19 +31,19 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
         description="Identify the actuator damping ratio zeta (bench and loaded ring-downs) and "
         "the hinge friction coefficient mu (forced responses by the coupled model, loaded "
         "ring-downs by the viscous + Coulomb decay) of one campaign folder.")
-    p.add_argument("campaign", help="campaign folder (data/raw/<campaign>)")
-    p.add_argument("--processed", default=None,
+    p.add_argument("campaign", type=path_text, help="campaign folder (data/raw/<campaign>)")
+    p.add_argument("--processed", default=None, type=path_text,
                    help="folder of the campaign's processed tables (default: "
                    "data/processed/<campaign> beside data/raw); ingested first if empty")
-    p.add_argument("--out", default=None, metavar="DIR",
+    p.add_argument("--out", default=None, metavar="DIR", type=path_text,
                    help="folder for identified.csv and identification_points.csv (default: "
                    "identify-cli/ in the processed folder)")
-    p.add_argument("--write-rotor", default=None, metavar="FILE",
+    p.add_argument("--write-rotor", default=None, metavar="FILE", type=path_text,
                    help="write a rotor YAML file with the identified values "
                    "(source: identified)")
     p.add_argument("--threshold", type=finite_float, default=None,
                    help="|d ln A / d ln mu| below which a test point is left out "
-                   "(default 0.02)")
+                   "(default 0.02), >= 0")
     p.add_argument("--points", action="store_true",
                    help="also print the per-point table (sensitivities, exclusions)")
     add_json_flag(p)
@@ -111,6 +112,23 @@ def _ingest(campaign: Path, processed: Path) -> None:
                        processed / "ringdowns.csv")
 
 
+def _writable_folder(path: Path, flag: str) -> None:
+    """Make ``path`` (a folder the command writes into), or say in one line why it cannot be.
+
+    A file there, or a parent that cannot be made or written, was a FileExistsError /
+    NotADirectoryError traceback after the identification had run.
+    """
+    if path.exists() and not path.is_dir():
+        raise ConfigError(f"{flag} {path}: is a file, not a folder")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ConfigError(f"{flag} {path}: cannot make the folder "
+                          f"({exc.strerror or exc})") from exc
+    if not os.access(path, os.W_OK | os.X_OK):
+        raise ConfigError(f"{flag} {path}: the folder is not writable")
+
+
 def _number(value: Any) -> float | None:
     try:
         out = float(value)
@@ -131,11 +149,21 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         raise ConfigError(f"{folder}: not a folder (give data/raw/<campaign>)")
     if not (folder / CAMPAIGN_FILE).is_file():
         raise ConfigError(f"{folder}: not a campaign folder (no {CAMPAIGN_FILE})")
+    if args.threshold is not None and args.threshold < 0:
+        raise InputError(f"--threshold must be >= 0 (a |d ln A / d ln mu|; got "
+                         f"{args.threshold:g})")
+    if args.write_rotor and Path(args.write_rotor).is_dir():
+        raise ConfigError(f"--write-rotor {args.write_rotor}: is a folder; give a file name")
     camp = load_campaign(folder)
     processed = _processed_dir(folder, args.processed)
+    out_dir = Path(args.out) if args.out else processed / "identify-cli"
+    if args.out:                # before the ingest and the identification, not after them
+        _writable_folder(out_dir, "--out")
     ingested = False
     if not ((processed / "test_points.csv").is_file() and
             (processed / "ringdowns.csv").is_file()):
+        _writable_folder(processed, "--processed")
+        _writable_folder(processed / "records", "--processed")
         _ingest(folder, processed)
         ingested = True
     else:
@@ -143,9 +171,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         if stale:
             raise ConfigError(f"{processed}: the processed tables are stale: {stale}; run "
                               "`make run` first, or give --processed an empty folder")
-    if args.write_rotor and Path(args.write_rotor).is_dir():
-        raise ConfigError(f"--write-rotor {args.write_rotor}: is a folder; give a file name")
-    out_dir = Path(args.out) if args.out else processed / "identify-cli"
+    _writable_folder(out_dir, "--out")
     kw = {} if args.threshold is None else {"threshold": args.threshold}
     rows = ident.identify_campaign(folder, processed, out_dir=out_dir, **kw)
     out: dict[str, Any] = {

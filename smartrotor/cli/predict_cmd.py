@@ -6,7 +6,7 @@ import argparse
 import warnings
 from typing import Any
 
-from smartrotor.cli._common import add_json_flag, finite_float
+from smartrotor.cli._common import add_json_flag, finite_float, path_text
 from smartrotor.physics import COUPLINGS, ENVIRONMENTS, FLAP_LOADS
 from smartrotor.physics.solve import SOLVERS
 
@@ -23,7 +23,8 @@ def _yes_no(text: str) -> bool:
 def register(subparsers: Any) -> argparse.ArgumentParser:
     """Add the ``predict`` subcommand."""
     p = subparsers.add_parser("predict", help="coupled response at one test point")
-    p.add_argument("--rotor", required=True, help="froude | mach | path to a rotor YAML file")
+    p.add_argument("--rotor", required=True, type=path_text,
+                   help="froude | mach | path to a rotor YAML file")
     p.add_argument("--rpm", required=True, type=finite_float, help="rotor speed [rpm], >= 0")
     drive = p.add_mutually_exclusive_group(required=True)
     drive.add_argument("--excitation-hz", type=finite_float, help="drive frequency [Hz]")

@@ -573,6 +573,25 @@ RINGDOWN_COLUMNS = list(RUNSHEET_COLUMNS) + [
 ]
 
 
+def _read_summary(path: Path) -> dict[str, Any] | str:
+    """Read a record's summary JSON; return why it cannot be used instead (naming the file).
+
+    A truncated file, or one from another layout (no ``status``, flags that are not a list of
+    ``{"code": ...}``), was a JSONDecodeError / KeyError traceback of the campaign's job.
+    """
+    try:
+        summary = json.loads(path.read_text(encoding="utf8"))
+    except (OSError, ValueError) as exc:
+        return f"{path}: unreadable processed summary ({exc}); delete it and run again"
+    flags = summary.get("quality_flags", []) if isinstance(summary, dict) else None
+    if not (isinstance(summary, dict) and summary.get("status") in ("ok", "failed")
+            and isinstance(summary.get("results", {}), dict) and isinstance(flags, list)
+            and all(isinstance(f, dict) and "code" in f for f in flags)):
+        return (f"{path}: not a record summary of this layout (no status, results or quality "
+                "flags as this version writes them); delete it and run again")
+    return summary
+
+
 def aggregate_campaign(
     campaign_dir: str | Path, records_dir: str | Path, out_test_points: str | Path,
     out_ringdowns: str | Path,
@@ -627,8 +646,14 @@ def aggregate_campaign(
             codes.append(bad[0])
         else:
             path = Path(records_dir) / f"{run_id}.json"
-            if path.is_file():
-                summary = json.loads(path.read_text(encoding="utf8"))
+            summary = _read_summary(path) if path.is_file() else None
+            if isinstance(summary, str):    # unreadable, or of another layout: a failed row
+                out["status"] = "failed"
+                out["error"] = summary
+                out["usable_for_identification"] = False
+                out["exclusion_reason"] = "unreadable_summary"
+                codes.append("unreadable_summary")
+            elif summary is not None:
                 out["status"] = summary["status"]
                 out["error"] = summary.get("error")
                 out["usable_for_identification"] = summary.get(

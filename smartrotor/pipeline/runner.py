@@ -21,7 +21,9 @@ project root (the folder with the ``Snakefile``):
 from __future__ import annotations
 
 import argparse
+import base64
 import datetime as _dt
+import json
 import os
 import re
 import shutil
@@ -101,6 +103,109 @@ def has_run_records(root: Path, processed: Path) -> bool:
     if metadata.is_dir() and any(metadata.iterdir()):
         return True
     return not (processed.is_dir() and any(processed.glob("*/status.json")))
+
+
+def metadata_record(root: Path, output: str | Path) -> Path:
+    """Where Snakemake keeps its record of how ``output`` was made.
+
+    Snakemake's file persistence: the URL-safe base64 of the path as the rules name it, cut
+    into folder names at the file system's name limit (the leading parts marked ``@``).
+    """
+    meta = root / ".snakemake" / "metadata"
+    try:
+        max_len = os.pathconf(meta if meta.is_dir() else root, "PC_NAME_MAX") or 255
+    except (OSError, ValueError):
+        max_len = 255
+    b64 = base64.urlsafe_b64encode(str(output).encode()).decode()
+    parts = [b64[i:i + max_len - 1] for i in range(0, len(b64), max_len - 1)]
+    return meta.joinpath(*["@" + s for s in parts[:-1]], parts[-1])
+
+
+def _unreadable(path: Path) -> str:
+    """Why a processed file cannot be read back ("" when it can): HDF5 records, JSON files."""
+    try:
+        if path.suffix == ".h5":
+            import h5py
+
+            with h5py.File(path, "r") as h5:
+                if "channels" not in h5 or "status" not in h5.attrs:
+                    return "not a calibrated record of this layout (no channels or status)"
+        elif path.suffix == ".json":
+            data = json.loads(path.read_text(encoding="utf8"))
+            if not (isinstance(data, dict) and data.get("status") in ("ok", "failed")):
+                return "not a summary of this layout (no status ok/failed)"
+    except (OSError, ValueError) as exc:
+        return f"unreadable ({str(exc).splitlines()[0] if str(exc) else type(exc).__name__})"
+    return ""
+
+
+def outputs_to_remake(root: Path, layout, entries) -> list[tuple[Path, str]]:
+    """List the outputs (with why) of the campaigns in data/raw that cannot be vouched for.
+
+    Snakemake reruns a job when an input is newer or a param (the raw files' size and time)
+    differs from its record of the job; an output it holds no record of -- a processed folder
+    copied in, or renamed along with its campaign folder -- it would keep whatever raw file it
+    was made from.  A calibrated record or summary that cannot be read back (truncated, from
+    another layout) would stop the jobs that read it.  Both are made again (``--forcerun``,
+    with everything that depends on them).
+    """
+    from smartrotor.pipeline.campaigns import usable_name
+
+    found: list[tuple[Path, str]] = []
+    for entry in entries:
+        if not usable_name(entry.name) or not layout.out(entry.name).is_dir():
+            continue
+        c = entry.name
+        outputs = [layout.status(c)]
+        if entry.ok:
+            outputs += [p for r in sorted(entry.runs)
+                        for p in (layout.record_h5(c, r), layout.record_summary(c, r))]
+            outputs += [layout.test_points(c), layout.ringdowns(c), layout.identified(c),
+                        layout.identification_points(c), layout.predictions(c),
+                        layout.curves(c), layout.page(c)]
+        for path in outputs:
+            if not path.is_file():
+                continue                   # missing: Snakemake makes it anyway
+            if not metadata_record(root, path).is_file():
+                found.append((path, "no record of how it was made (copied or renamed in?)"))
+            elif path.suffix in (".h5", ".json"):
+                why = _unreadable(path)
+                if why:
+                    found.append((path, why))
+    return found
+
+
+def unwritable_outputs(layout, entries) -> list[Path]:
+    """Folders and files the run writes that it cannot write (read-only mount, permissions).
+
+    The run's log, the campaigns' outputs and the report: ``data/processed`` and ``reports``
+    with what is in them for the campaigns in data/raw (the folders of campaigns that are gone
+    are never written).  A read-only ``reports/`` stopped Snakemake before any job
+    (ProtectedOutputException, reported as an internal error), a read-only ``data/processed``
+    was a traceback opening the log.
+    """
+    def writable(path: Path) -> bool:
+        return os.access(path, os.W_OK | (os.X_OK if path.is_dir() else 0))
+
+    trees = [layout.processed / "logs", layout.processed / "_rotors", layout.reports / "figures"]
+    trees += [layout.out(e.name) for e in entries]
+    trees += [layout.figures(e.name) for e in entries]
+    bad: list[Path] = []
+    for top in (layout.processed, layout.reports):
+        existing = top
+        while not existing.exists() and existing != existing.parent:
+            existing = existing.parent      # the folder that will hold it
+        if not writable(existing):
+            bad.append(existing)
+    files = [layout.identified_all, layout.index, *(layout.page(e.name) for e in entries)]
+    for tree in trees:
+        if tree.is_dir():
+            for folder, _dirs, names in os.walk(tree):
+                if not writable(Path(folder)):
+                    bad.append(Path(folder))
+                files += [Path(folder) / n for n in names if not n.startswith(".")]
+    bad += [f for f in files if f.is_file() and not writable(f)]
+    return sorted(set(bad))
 
 
 def release_stale_lock(root: Path) -> bool:
@@ -222,6 +327,15 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"smartrotor run: another run is in progress in {root} (a Snakemake process works "
               "in this folder); wait for it to finish, then run again", file=sys.stderr)
         return 2
+    entries = campaign_table(layout.raw)
+    blocked = unwritable_outputs(layout, entries)
+    if blocked:
+        more = f" and {len(blocked) - 3} more" if len(blocked) > 3 else ""
+        print(f"smartrotor run: error: cannot write {', '.join(map(str, blocked[:3]))}{more} "
+              f"(read-only or not yours): the run writes its outputs to {layout.processed} and "
+              f"{layout.reports}; make them writable and run again (nothing was run)",
+              file=sys.stderr)
+        return 2
     logs = layout.processed / "logs"
     logs.mkdir(parents=True, exist_ok=True)
     stamp = _dt.datetime.now().strftime("%Y%m%d-%H%M%S")
@@ -235,10 +349,19 @@ def main(argv: Sequence[str] | None = None) -> int:
     if force:
         print(f"  no record of earlier runs in {root / '.snakemake'}: every output is made again "
               f"(the outputs in {layout.processed} cannot be checked against their inputs)")
-    cmd = [_snakemake(), "--cores", str(args.cores), "--rerun-incomplete", "--keep-going",
-           "--rerun-triggers", "mtime", "params", "input", "code", *force,
+    if not force:
+        remake = outputs_to_remake(root, layout, entries)
+        for path, why in remake[:5]:
+            print(f"  made again: {path}: {why}")
+        if len(remake) > 5:
+            print(f"  made again: {len(remake) - 5} more output(s) of the same kind")
+        if remake:
+            force = ["--forcerun", *(str(p) for p, _ in remake)]
+    # (--forcerun takes every word up to the next option: it comes before the others)
+    cmd = [_snakemake(), *force, "--cores", str(args.cores), "--rerun-incomplete",
+           "--keep-going", "--rerun-triggers", "mtime", "params", "input", "code",
            *args.snakemake_args]
-    names = [e.name for e in campaign_table(layout.raw)]
+    names = [e.name for e in entries]
     print(f"smartrotor: {len(names)} campaign folder(s) in {layout.raw}; log {log_path}")
     progress = Progress()
     with open(log_path, "w", encoding="utf8") as log:

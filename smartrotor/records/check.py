@@ -62,7 +62,9 @@ def check_campaign(folder: str | Path) -> list[Problem]:
     """
     folder = Path(folder)
     if not folder.is_dir():
-        return [Problem(str(folder), None, None, "campaign folder not found")]
+        what = ("is a file, not a campaign folder" if folder.exists()
+                else "campaign folder not found")
+        return [Problem(str(folder), None, None, what)]
     problems: list[Problem] = folder_name_problems(folder.resolve())
     cfg: CampaignConfig | None = None
     try:

@@ -92,3 +92,21 @@ def test_identify_keeps_off_the_pipelines_tables_and_refuses_stale_ones(campaign
     os.utime(record, (time.time() - 7200, time.time() - 7200))
     assert main(["identify", str(campaign)]) == 2
     assert "another SHA-256" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(("flag", "kind"), [("--out", "file"), ("--processed", "file"),
+                                            ("--out", "uncreatable")])
+def test_identify_output_folder_that_cannot_be_one_is_one_line(campaign, capsys, tmp_path,
+                                                                flag, kind):
+    """A file given as --out/--processed (or a folder under one) was a mkdir traceback."""
+    blocker = tmp_path / "a-file"
+    blocker.write_text("")
+    target = blocker if kind == "file" else blocker / "sub"
+    assert main(["identify", str(campaign), flag, str(target)]) == 2
+    err = capsys.readouterr().err
+    assert f"{flag} {target}" in err and "Traceback" not in err
+
+
+def test_identify_negative_threshold_is_refused(campaign, capsys):
+    assert main(["identify", str(campaign), "--threshold", "-1"]) == 2
+    assert "--threshold must be >= 0" in capsys.readouterr().err

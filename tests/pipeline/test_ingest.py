@@ -212,3 +212,19 @@ def test_clean_bench_ringdowns_are_not_flagged(fs, zeta, noise):
         assert not flags, [f.message for f in flags]
     if noise < 0.01:
         assert res["cross_check_frequency_hz"] == pytest.approx(wd / 2 / np.pi, rel=1e-3)
+
+
+def test_unreadable_or_older_layout_summary_is_a_failed_row_naming_the_file(campaign, tmp_path):
+    """A truncated record summary was a JSONDecodeError, one without ``status`` (an older
+    layout) a KeyError: the campaign's tables job died instead of listing the record."""
+    _all(campaign, tmp_path)
+    (tmp_path / "r900-4rev.json").write_text('{"run_id": "r900-4rev", "sta')
+    (tmp_path / "rd1.json").write_text('{"run_id": "rd1", "flap_amplitude": 3}')
+    assert aggregate_campaign(campaign, tmp_path, tmp_path / "tp.csv", tmp_path / "rd.csv") \
+        == (3, 2)
+    tp, rd = _rows(tmp_path / "tp.csv"), _rows(tmp_path / "rd.csv")
+    for row, name, why in ((tp["r900-4rev"], "r900-4rev.json", "unreadable"),
+                           (rd["rd1"], "rd1.json", "not a record summary of this layout")):
+        assert row["status"] == "failed" and row["usable_for_identification"] == "false"
+        assert name in row["error"] and why in row["error"]
+    assert tp["r900-1rev"]["status"] == "ok" and rd["rd2"]["status"] == "ok"

@@ -206,11 +206,14 @@ def check_depoling(v_rms: float, n: float, thickness: ArrayLike, side: ArrayLike
         i = int(bad[np.argmax(field[bad] / limit[bad])])
         t = float(np.asarray(thickness, dtype=float).reshape(-1)[i]
                   if np.ndim(thickness) else thickness)
+        # the field is linear in the drive: the largest voltage from the field of 1 V rms (the
+        # ratio of the fields would be inf / inf for a drive whose field overflows)
+        per_volt = peak_field_against_polarization(1.0, n, thickness, side, signal)
         raise InputError(
             f"drive {v_rms:g} V rms (ac bias {n:g}:1) would depole layer {i}: peak field against "
             f"the polarization {field[i] * METRE_PER_MIL:.3g} V/mil ({field[i] * t:.4g} V on "
             f"{t / METRE_PER_MIL:.3g} mil) exceeds the depoling limit "
             f"{limit[i] * METRE_PER_MIL:.3g} V/mil "
             f"({limit[i] * t:.4g} V); lower voltage_rms to at most "
-            f"{v_rms * limit[i] / field[i]:.4g} V rms")
+            f"{limit[i] / per_volt[i]:.4g} V rms")
     return field

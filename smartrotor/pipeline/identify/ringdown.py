@@ -38,7 +38,11 @@ def record_channels(records_dir: Path | None, run_id: str
     path = Path(records_dir) / f"{run_id}.h5"
     if not path.is_file():
         return None
-    channels, attrs = read_record_h5(path)
+    try:
+        channels, attrs = read_record_h5(path)
+    except OSError as exc:              # truncated, or not HDF5: name it, never a traceback
+        raise InputError(f"{path}: not a readable calibrated record ({exc}); delete it and "
+                         "run again to remake it") from exc
     if "flap" not in channels or not attrs.get("sample_rate_hz"):
         return None
     drive = channels.get("drive", channels.get("drive_s1"))

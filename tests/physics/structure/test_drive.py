@@ -7,6 +7,7 @@ modified waveforms introduce no flap offset (sec. V.C).
 
 from __future__ import annotations
 
+import contextlib
 import math
 
 import numpy as np
@@ -70,6 +71,17 @@ def test_paper_depoling_limit_refused_and_accepted():
     with pytest.raises(InputError, match="depoling"):
         drive.check_depoling(95.0, 3.0, [7.5 * MIL], [1], [1], [140 / (7.5 * MIL)])
 
+
+
+@pytest.mark.parametrize("v_rms", [300.0, 1e306])
+def test_depoling_message_names_the_largest_voltage_even_when_the_field_overflows(v_rms):
+    """The voltage advised is the limit over the field of 1 V rms (the field is linear in it):
+    140 V / (sqrt(2) x 1 V per 7.5 mil) = 98.99 V rms for a pure sine, at any drive; a drive
+    whose field overflows (1e306 V rms) advised "at most nan V rms" before."""
+    limit = [140 / (7.5 * MIL)]
+    with pytest.warns(RuntimeWarning) if v_rms > 1e300 else contextlib.nullcontext():
+        with pytest.raises(InputError, match=r"at most 98\.99 V rms"):
+            drive.check_depoling(v_rms, 1.0, [7.5 * MIL], [1], [-1], limit)
 
 def test_bad_drive_arguments():
     with pytest.raises(InputError):

@@ -97,3 +97,13 @@ def test_bench_zeta_does_not_depend_on_the_order_or_names_of_the_rows(tmp_path):
     assert out["n"] == 3 and out["status"] == "ok"
     assert (again["value"], again["ci_low"], again["ci_high"]) == \
         (out["value"], out["ci_low"], out["ci_high"])
+
+
+def test_truncated_calibrated_record_is_an_input_error_naming_it(tmp_path):
+    """A truncated records/<run>.h5 was an h5py OSError traceback out of the identification."""
+    from smartrotor.errors import InputError
+    from smartrotor.pipeline.identify.ringdown import record_channels
+
+    (tmp_path / "rd1.h5").write_bytes(b"\x89HDF\r\n\x1a\n" + b"\0" * 40)
+    with pytest.raises(InputError, match=r"rd1\.h5: not a readable calibrated record"):
+        record_channels(tmp_path, "rd1")
