@@ -301,8 +301,58 @@ class Progress:
             self._current = None
 
 
+class _PipeSafe:
+    """Standard output that goes quiet when its reader leaves (``make run | head``).
+
+    The run goes on to its end and returns its exit status; only what it would print after the
+    reader left is lost.  Without this, the first line printed after ``head`` exited was a
+    BrokenPipeError traceback that killed the runner while Snakemake went on working in the
+    folder, so the next run found "another run in progress".
+    """
+
+    def __init__(self, stream) -> None:
+        self._stream = stream
+        self._gone = False
+
+    def write(self, text: str) -> int:
+        if not self._gone:
+            try:
+                return self._stream.write(text)
+            except BrokenPipeError:
+                self._leave()
+        return len(text)
+
+    def flush(self) -> None:
+        if not self._gone:
+            try:
+                self._stream.flush()
+            except BrokenPipeError:
+                self._leave()
+
+    def _leave(self) -> None:
+        self._gone = True
+        try:   # the interpreter's own flush at exit would raise again
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, self._stream.fileno())
+            os.close(devnull)
+        except (OSError, ValueError, AttributeError):
+            pass
+
+    def __getattr__(self, name: str):
+        return getattr(self._stream, name)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the workflow; return the exit status (see the module docstring)."""
+    stdout = sys.stdout
+    sys.stdout = _PipeSafe(stdout)
+    try:
+        return _main(argv)
+    finally:
+        sys.stdout = stdout
+
+
+def _main(argv: Sequence[str] | None) -> int:
     parser = argparse.ArgumentParser(prog="python -m smartrotor.pipeline.runner",
                                      description="Run the smartrotor workflow (make run).")
     parser.add_argument("--cores", type=int, default=2, help="cores for local jobs (default 2)")

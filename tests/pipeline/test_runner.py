@@ -118,3 +118,24 @@ def test_read_only_outputs_stop_the_run_before_anything_is_touched(
     err = capsys.readouterr().err
     assert "cannot write reports" in err and "nothing was run" in err
     assert not layout.processed.exists()              # not even the log folder
+
+
+def test_standard_output_goes_quiet_when_its_reader_leaves():
+    # `make run | head`: once the reader has closed the pipe, writing raises BrokenPipeError;
+    # the runner's stdout swallows it (and every later line) so that the run goes on to its
+    # end instead of dying with a traceback while Snakemake works on
+    import os
+
+    from smartrotor.pipeline.runner import _PipeSafe
+
+    read_end, write_end = os.pipe()
+    stream = os.fdopen(write_end, "w", buffering=1)
+    safe = _PipeSafe(stream)
+    safe.write("first line\n")
+    assert os.read(read_end, 100) == b"first line\n"
+    os.close(read_end)                          # the reader leaves
+    for _ in range(3):
+        assert safe.write("x" * 100 + "\n") == 101
+        safe.flush()
+    assert safe._gone                           # the pipe did break, and was noticed
+    stream.close()                              # no error at the close either
