@@ -43,7 +43,8 @@ from smartrotor.records.campaign import (
 )
 
 __all__ = ["NAME_PATTERN", "RESERVED", "CampaignEntry", "Layout", "campaign_entry",
-           "campaign_problems", "campaign_table", "file_stamps", "record_input", "rotor_file",
+           "campaign_problems", "campaign_table", "file_stamps", "record_input", "record_stamp",
+           "rotor_file",
            "rotor_input", "rotor_problems", "usable_name", "valid_name", "write_status"]
 
 
@@ -295,12 +296,33 @@ def record_input(entry: CampaignEntry, run_id: str) -> list[str]:
     run_id : str
         The run sheet's ``run_id``.
     """
-    row = entry.runs.get(run_id, {})
+    return _record_file(entry.folder, entry.runs.get(run_id, {}))
+
+
+def _record_file(folder: Path, row: dict[str, Any]) -> list[str]:
     try:
-        path = resolve_record_file(entry.folder, row.get("file"))
+        path = resolve_record_file(folder, row.get("file"))
     except ConfigError:
         return []
     return [str(path)] if path.is_file() else []
+
+
+def record_stamp(folder: str | Path, row: dict[str, Any]) -> str:
+    """:func:`file_stamps` of a run's raw file (if present) and its ``campaign.yaml``.
+
+    The ingest job's ``stamp`` param (taken when Snakemake plans the run) and the check of
+    :func:`smartrotor.pipeline.ingest.process_run` that the files it reads are those that were
+    planned, unchanged while it reads them (a record still being copied in).
+
+    Parameters
+    ----------
+    folder : path
+        The campaign folder.
+    row : dict
+        The run's run-sheet row (its ``file``).
+    """
+    folder = Path(folder)
+    return file_stamps([*_record_file(folder, row), folder / CAMPAIGN_FILE])
 
 
 def file_stamps(paths: list[str | Path]) -> str:

@@ -17,6 +17,7 @@ import numpy as np
 from smartrotor._version import __version__
 from smartrotor.errors import ConfigError, InputError, RecordError, SmartrotorError
 from smartrotor.fileio import csv_cell, write_csv, write_json
+from smartrotor.pipeline.campaigns import record_stamp
 from smartrotor.records import quality as qc
 from smartrotor.records.calibration import calibrate
 from smartrotor.records.campaign import (
@@ -393,14 +394,43 @@ def _calibration_flags(cfg: CampaignConfig, record: Record, raw: dict[str, np.nd
     return flags
 
 
+def _stamp_values(stamp: str) -> list[str]:
+    """Return the sizes and times of a :func:`record_stamp`, without the paths.
+
+    The planned stamp and the job's name the same files, but not necessarily by the same path
+    string (a job started elsewhere, a cluster node): only what the files are is compared.
+    """
+    return [entry.rsplit(":", 2)[-1] if entry.endswith(":missing")
+            else ":".join(entry.rsplit(":", 2)[-2:]) for entry in stamp.split(";")]
+
+
+def _unchanged(path: Path, before: str, after: str, planned: str | None) -> None:
+    """Refuse a record whose files changed while read, or since the run was planned."""
+    if _stamp_values(after) != _stamp_values(before):
+        when = "while it was being read"
+    elif planned is not None and _stamp_values(before) != _stamp_values(planned):
+        when = "after this run planned its jobs"
+    else:
+        return
+    raise RecordError(f"{path}: file_changed: the record file or campaign.yaml changed {when} "
+                      "(still being copied or edited?); not analysed: the next run reads it "
+                      "again")
+
+
 def process_run(
     campaign_dir: str | Path,
     run_id: str,
     out_h5: str | Path,
     out_json: str | Path,
     row: dict[str, Any] | None = None,
+    planned_stamp: str | None = None,
 ) -> dict[str, Any]:
     """Process one run: read, check, calibrate, store HDF5, analyse, write the summary JSON.
+
+    A record whose raw file (or ``campaign.yaml``) changes while it is read, or differs from
+    ``planned_stamp``, is a failed record (``file_changed``): a file still being copied in must
+    not give numbers from part of its data.  The workflow's ``stamp`` param then differs from
+    the file's at the next run, which reads it again.
 
     Parameters
     ----------
@@ -412,6 +442,9 @@ def process_run(
         Outputs: calibrated record and per-record summary.
     row : dict, optional
         The run-sheet row (typed); read from the run sheet when omitted.
+    planned_stamp : str, optional
+        :func:`smartrotor.pipeline.campaigns.record_stamp` of the run when the workflow planned
+        it (the ingest job's ``stamp`` param); without it only a change during the read counts.
 
     Returns
     -------
@@ -430,6 +463,7 @@ def process_run(
                              "software_version": __version__}
     flags: list[qc.Flag] = []
     source = str(folder / RUNSHEET_FILE)
+    before = record_stamp(folder, row) if row is not None else None
     try:
         cfg = load_campaign(folder)
         summary["campaign"] = attrs["campaign"] = cfg.name
@@ -446,7 +480,10 @@ def process_run(
         validate_row(row, where)
         path = resolve_record_file(folder, row["file"], where)
         source = str(path)
+        if before is None:
+            before = record_stamp(folder, row)
         full = read_record(path)
+        _unchanged(path, before, record_stamp(folder, row), planned_stamp)
         test = row["test"]
         required = {"flap"}
         if test == "response" and float(row["rpm"]) > 0:
@@ -599,7 +636,10 @@ def aggregate_campaign(
     """Write ``test_points.csv`` and ``ringdowns.csv`` from the per-record summaries.
 
     Every run-sheet row gets a row (response → test points, ringdown → ring-downs): failed or
-    missing records appear with ``status`` and ``error`` so nothing vanishes silently.  Repeated
+    missing records appear with ``status`` and ``error`` so nothing vanishes silently.  A row
+    whose record has the content (raw SHA-256) of an earlier row's -- a hard link or a copy of
+    its file under another run id -- is a failed row (``duplicate_record``): one record never
+    stands for two test points.  Repeated
     ring-downs (same series, rpm, excitation, voltage, bias, collective, bearing) get the
     group's mean and sample standard deviation of ζ — the uncertainty to quote.
 
@@ -624,6 +664,7 @@ def aggregate_campaign(
         if (folder / RUNSHEET_FILE).is_file() else []
     repeated = {i: (key, message) for i, key, message in repeated_rows(lines, folder)}
     tp, rd = [], []
+    shas: dict[str, tuple[int, str]] = {}     # raw SHA-256 -> (line, run id) of its first row
     for i, row in lines:
         run_id = str(row.get("run_id") or "")
         out = {c: row.get(c) for c in RUNSHEET_COLUMNS}
@@ -653,7 +694,19 @@ def aggregate_campaign(
                 out["usable_for_identification"] = False
                 out["exclusion_reason"] = "unreadable_summary"
                 codes.append("unreadable_summary")
+            elif summary is not None and (first := shas.get(summary.get("raw_sha256"))):
+                # a hard link or a copy of an earlier row's file: one record, not two points
+                out["status"] = "failed"
+                out["error"] = (f"{folder / RUNSHEET_FILE} line {i}: record file "
+                                f"{row.get('file')!r} has the same content (SHA-256) as the "
+                                f"record of run {first[1]!r} (line {first[0]}): one record per "
+                                "row")
+                out["usable_for_identification"] = False
+                out["exclusion_reason"] = "duplicate_record"
+                codes.append("duplicate_record")
             elif summary is not None:
+                if summary.get("raw_sha256"):
+                    shas.setdefault(summary["raw_sha256"], (i, run_id))
                 out["status"] = summary["status"]
                 out["error"] = summary.get("error")
                 out["usable_for_identification"] = summary.get(

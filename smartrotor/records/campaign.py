@@ -727,11 +727,12 @@ def repeated_rows(lines: list[tuple[int, dict[str, Any]]],
     (one record never stands for two test points, two records never for one run).  Run ids
     that differ in case only count as the same (their outputs ``<run_id>.h5`` would be one file
     on case-insensitive file systems); with ``folder``, two names of one file (a symbolic link
-    beside its target) count as the same record.
+    beside its target, two hard links) count as the same record.
     """
     out = []
     ids: dict[str, tuple[int, str]] = {}
     files: dict[str, int] = {}
+    inodes: dict[tuple[int, int], str] = {}
     for i, row in lines:
         run_id = row.get("run_id")
         if isinstance(run_id, str) and run_id:
@@ -745,7 +746,10 @@ def repeated_rows(lines: list[tuple[int, dict[str, Any]]],
         key = record_key(row.get("file"))
         if key and folder is not None:
             try:
-                key = str(resolve_record_file(folder, str(row.get("file"))).resolve())
+                path = resolve_record_file(folder, str(row.get("file")))
+                key = str(path.resolve())
+                st = path.stat()            # a hard link: another name, the same file
+                key = inodes.setdefault((st.st_dev, st.st_ino), key)
             except (ConfigError, OSError):
                 pass
         if key:

@@ -228,3 +228,82 @@ def test_unreadable_or_older_layout_summary_is_a_failed_row_naming_the_file(camp
         assert row["status"] == "failed" and row["usable_for_identification"] == "false"
         assert name in row["error"] and why in row["error"]
     assert tp["r900-1rev"]["status"] == "ok" and rd["rd2"]["status"] == "ok"
+
+
+def test_identical_copy_under_another_run_id_is_a_failed_row(campaign, tmp_path):
+    """A copy (or hard link) of a record under a second run id is one record, not two test
+    points: the later row fails as duplicate_record, without numbers, out of identification."""
+    p = campaign / "runsheet.csv"
+    lines = p.read_text().splitlines()
+    first = lines[1]
+    run0, rest = first.split(",", 1)
+    file0 = rest.split(",", 1)[0]
+    copy = file0.replace("records/", "records/copy-")
+    (campaign / copy).write_bytes((campaign / file0).read_bytes())
+    p.write_text("\n".join([*lines, f"copy-{run0},{rest}".replace(file0, copy, 1)]) + "\n")
+    _all(campaign, tmp_path)
+    process_run(campaign, f"copy-{run0}", tmp_path / "c.h5", tmp_path / f"copy-{run0}.json")
+    aggregate_campaign(campaign, tmp_path, tmp_path / "test_points.csv",
+                       tmp_path / "ringdowns.csv")
+    rows = _rows(tmp_path / "test_points.csv")
+    assert rows[run0]["status"] == "ok" and rows[run0]["flap_amplitude_deg"] != ""
+    dup = rows[f"copy-{run0}"]
+    assert dup["status"] == "failed" and dup["usable_for_identification"] == "false"
+    assert dup["exclusion_reason"] == "duplicate_record" and dup["flap_amplitude_deg"] == ""
+    assert f"run {run0!r}" in dup["error"] and "line 2" in dup["error"]
+
+
+def _row(campaign, run_id):
+    from smartrotor.records.campaign import list_runs
+
+    return list_runs(campaign)[run_id]
+
+
+def test_record_file_changed_since_the_run_was_planned_is_a_failed_record(campaign, tmp_path):
+    """A record still being copied in when its job runs (its size or time differs from the
+    stamp Snakemake planned with) is a failed record, never an ok one from part of the data;
+    with the stamp unchanged the record is ok."""
+    from smartrotor.pipeline.campaigns import record_stamp
+
+    row = _row(campaign, "r900-4rev")
+    raw = campaign / row["file"]
+    data = raw.read_bytes()
+    raw.write_bytes(data[: len(data) // 2])
+    planned = record_stamp(campaign, row)
+    raw.write_bytes(data[: 3 * len(data) // 4])          # the copy went on
+    s = process_run(campaign, "r900-4rev", tmp_path / "a.h5", tmp_path / "a.json", row=row,
+                    planned_stamp=planned)
+    assert s["status"] == "failed" and "file_changed" in s["error"]
+    assert "after this run planned" in s["error"] and s["results"] == {}
+    assert s["usable_for_identification"] is False
+    raw.write_bytes(data)
+    s = process_run(campaign, "r900-4rev", tmp_path / "a.h5", tmp_path / "a.json", row=row,
+                    planned_stamp=record_stamp(campaign, row))
+    assert s["status"] == "ok", s["error"]
+    # the same files named by another path string (the job's folder given absolutely, or
+    # relative to another working directory): their sizes and times are what is compared
+    other = record_stamp(campaign.resolve() / ".." / campaign.name, row)
+    assert other != record_stamp(campaign, row)
+    s = process_run(campaign, "r900-4rev", tmp_path / "a.h5", tmp_path / "a.json", row=row,
+                    planned_stamp=other)
+    assert s["status"] == "ok", s["error"]
+
+
+def test_record_file_growing_while_read_is_a_failed_record(campaign, tmp_path, monkeypatch):
+    """The file grows between the stat before the read and the one after (a copy landing
+    during the job): failed, even without a planned stamp (the command-line path)."""
+    import smartrotor.pipeline.ingest as ingest
+
+    row = _row(campaign, "r900-4rev")
+    raw = campaign / row["file"]
+    real = ingest.read_record
+
+    def read_then_grow(path):
+        rec = real(path)
+        with open(raw, "ab") as f:
+            f.write(b"\0" * 16)
+        return rec
+
+    monkeypatch.setattr(ingest, "read_record", read_then_grow)
+    s = process_run(campaign, "r900-4rev", tmp_path / "a.h5", tmp_path / "a.json", row=row)
+    assert s["status"] == "failed" and "while it was being read" in s["error"]

@@ -339,3 +339,18 @@ def test_a_calibration_for_no_mapped_channel_is_said(campaign):
     warnings = [p for p in cp.load_campaign(campaign).warnings if p.key == "calibration/thrust"]
     assert len(warnings) == 1 and not warnings[0].fatal and "applies to nothing" in \
         warnings[0].message
+
+
+def test_two_hard_links_of_one_record_are_repeats(campaign):
+    """A hard link is a second name of one file, like a symbolic link: the later row is a
+    repeated file (no job, no numbers), not a second test point with the same numbers."""
+    path, header, rows = _sheet(campaign)
+    run0, rest0 = rows[0].split(",", 1)
+    file0 = rest0.split(",", 1)[0]
+    alias = file0.replace("records/", "records/hard-")
+    (campaign / alias).hardlink_to(campaign / file0)
+    path.write_text("\n".join([header, *rows, f"other,{rest0}".replace(file0, alias)]) + "\n")
+    lines, _ = cp.runsheet_problems(campaign)
+    repeats = cp.repeated_rows(lines, campaign)
+    assert [(i, key) for i, key, _ in repeats] == [(len(rows) + 2, "file")], repeats
+    assert "line 2" in repeats[0][2]

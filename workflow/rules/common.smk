@@ -77,8 +77,10 @@ def run_row(wildcards):
 def record_stamp(wildcards):
     """Size and time of a run's raw file and campaign.yaml (a param: a replaced file reruns)."""
     entry = CAMPAIGNS.get(wildcards.campaign)
-    raw = _campaigns.record_input(entry, wildcards.run_id) if entry is not None else []
-    return _campaigns.file_stamps([*raw, LAYOUT.campaign_file(wildcards.campaign)])
+    if entry is None:
+        return _campaigns.file_stamps([LAYOUT.campaign_file(wildcards.campaign)])
+    # the ingest job checks that the files it reads still have this stamp (process_run)
+    return _campaigns.record_stamp(entry.folder, entry.runs.get(wildcards.run_id, {}))
 
 
 def campaign_stamp(wildcards):
