@@ -14,7 +14,8 @@ the run-sheet line and the key or channel:
   mapped channels the test needs present, their rates equal (or resampled on request) and
   within 1 % of the run sheet's or campaign's ``sample_rate_hz``, regular time bases, units the
   calibration can convert, calibrations monotonic over the ADC range (``adc_range``, else the
-  samples), and what the reader noticed (a cut last line: warning).
+  samples), and what the reader noticed (a cut last line: warning); a record file with the
+  same content as an earlier row's (``duplicate_record``).
 
 It reads the records' headers and samples but computes no harmonic or damping.
 """
@@ -80,8 +81,13 @@ def check_campaign(folder: str | Path) -> list[Problem]:
         return problems
     bad_lines = {p.line for p in sheet if p.fatal}
     seen: set[tuple] = set()
+    contents: dict[str, tuple[int, str]] = {}     # SHA-256 -> (line, file) of its first row
     for line, row in lines:
         if line in bad_lines:
+            continue
+        copy = _same_content(folder, line, row, contents)
+        if copy is not None:
+            problems.append(copy)
             continue
         for p in _check_row(folder, cfg, line, row):
             key = (p.file, p.key, p.message)
@@ -89,6 +95,33 @@ def check_campaign(folder: str | Path) -> list[Problem]:
                 seen.add(key)
                 problems.append(p)
     return problems
+
+
+def _same_content(folder: Path, line: int, row: dict,
+                  contents: dict[str, tuple[int, str]]) -> Problem | None:
+    """Return the problem of a row whose record file holds an earlier row's record (a copy).
+
+    The pipeline fails such a row (``duplicate_record``: one record never stands for two test
+    points); ``check`` says so before the run.  ``contents`` maps the SHA-256 of each record
+    file seen to its first row.
+    """
+    import hashlib
+
+    try:
+        path = resolve_record_file(folder, row["file"])
+        digest = hashlib.sha256()
+        with open(path, "rb") as handle:
+            for block in iter(lambda: handle.read(1 << 20), b""):
+                digest.update(block)
+    except (ConfigError, OSError, KeyError):
+        return None                  # not there or not readable: the row's own check says so
+    first = contents.setdefault(digest.hexdigest(), (line, str(row["file"])))
+    if first[0] == line:
+        return None
+    return Problem(str(folder / "runsheet.csv"), line, "file",
+                   f"duplicate_record: record file {row['file']!r} has the same content "
+                   f"(SHA-256) as {first[1]!r} of line {first[0]}: one record per row (a copy "
+                   "under another run id?)")
 
 
 def _check_row(folder: Path, cfg: CampaignConfig, line: int, row: dict) -> list[Problem]:

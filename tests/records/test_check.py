@@ -79,3 +79,22 @@ def test_check_applies_the_balance_calibration_with_its_units(campaign):
           "    input_unit: degC\n    offsets:")
     problems = [p for p in check_campaign(campaign) if p.key == "calibration/balance"]
     assert problems and all(p.fatal and "degC" in p.message for p in problems)
+
+
+def test_an_identical_copy_under_another_run_id_is_named(campaign, capsys):
+    # the pipeline fails a row whose record has an earlier row's content (duplicate_record:
+    # one record never stands for two test points); `check` names it before any run
+    import shutil
+
+    sheet = campaign / "runsheet.csv"
+    lines = sheet.read_text().splitlines()
+    first = next(line for line in lines[1:] if "records/b.lvm" in line)
+    shutil.copyfile(campaign / "records" / "b.lvm", campaign / "records" / "b-copy.lvm")
+    copy = first.replace("records/b.lvm", "records/b-copy.lvm").replace(
+        first.split(",", 1)[0], "copy-of-b", 1)
+    sheet.write_text("\n".join([*lines, copy]) + "\n")
+    problems = check_campaign(campaign)
+    dup = [p for p in problems if "duplicate_record" in p.message]
+    assert len(dup) == 1 and dup[0].fatal and dup[0].key == "file"
+    assert dup[0].line == len(lines) + 1 and "records/b.lvm" in dup[0].message
+    assert main(["check", str(campaign)]) == 2
