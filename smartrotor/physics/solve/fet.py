@@ -551,16 +551,11 @@ def _friction_operators(system: PeriodicSystem, mesh: TimeMesh) -> tuple[sp.csc_
     written directly (each column of P and each row of D sorted, as a conversion from
     coordinates would give them) instead of being converted from coordinates.
     """
-    n, m = system.n, system.m
-    nt = n + m
-    _, w, L, dL = mesh.quadrature()
-    conn = mesh.connectivity()
+    if mesh.n_elements < 2:                 # an element's last node is its first: coordinates
+        return _friction_operators_coo(system, mesh)
+    nt, w, L, dL, conn, size, kg = _friction_layout(system, mesh)
     ne, p1 = conn.shape
     ng = len(w)
-    size = mesh.n_nodes * nt
-    kg = len(system.friction) * ne * ng
-    if ne < 2:                              # an element's last node is its first: coordinates
-        return _friction_operators_coo(system, mesh)
     index, load, rate = [], [], []
     for fr in system.friction:
         s = np.asarray(fr.selector, dtype=float)
@@ -591,16 +586,21 @@ def _friction_operators(system: PeriodicSystem, mesh: TimeMesh) -> tuple[sp.csc_
     return p_op, d_op
 
 
+def _friction_layout(system: PeriodicSystem, mesh: TimeMesh) -> tuple:
+    """States per node, quadrature, connectivity, FET size and friction unknowns of a mesh."""
+    nt = system.n + system.m
+    _, w, L, dL = mesh.quadrature()
+    conn = mesh.connectivity()
+    return (nt, w, L, dL, conn, mesh.n_nodes * nt,
+            len(system.friction) * conn.shape[0] * len(w))
+
+
 def _friction_operators_coo(system: PeriodicSystem, mesh: TimeMesh) -> tuple[sp.csc_matrix,
                                                                                sp.csr_matrix]:
     """:func:`_friction_operators` from coordinates (duplicate entries summed)."""
-    n, m = system.n, system.m
-    nt = n + m
-    _, w, L, dL = mesh.quadrature()
-    conn = mesh.connectivity()
+    nt, w, L, dL, conn, size, kg = _friction_layout(system, mesh)
     ne, p1 = conn.shape
     ng = len(w)
-    size = mesh.n_nodes * nt
     rows_p, cols_p, vals_p = [], [], []
     rows_d, cols_d, vals_d = [], [], []
     shape3 = (ne, ng, p1)
@@ -616,7 +616,6 @@ def _friction_operators_coo(system: PeriodicSystem, mesh: TimeMesh) -> tuple[sp.
             rows_d.append(col3)
             cols_d.append(y_index)
             vals_d.append(np.broadcast_to((dL * s[i])[None], shape3).ravel())
-    kg = len(system.friction) * ne * ng
     p_op = sp.csc_matrix((np.concatenate(vals_p), (np.concatenate(rows_p),
                                                    np.concatenate(cols_p))), shape=(size, kg))
     d_op = sp.csr_matrix((np.concatenate(vals_d), (np.concatenate(rows_d),
